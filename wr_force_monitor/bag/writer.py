@@ -186,8 +186,22 @@ class BagWriter:
             ) from exc
 
     # -- topics ------------------------------------------------------------------
-    def register_topic(self, topic: str, type_name: str, qos: OfferedQos | None = None) -> int:
-        """Declare a topic (done automatically by the first write). Returns the channel id."""
+    def register_topic(
+        self,
+        topic: str,
+        type_name: str,
+        qos: OfferedQos | None = None,
+        *,
+        channel_metadata: Mapping[str, str] | None = None,
+        schema_definition: str | None = None,
+    ) -> int:
+        """Declare a topic (done automatically by the first write). Returns the channel id.
+
+        ``channel_metadata`` (offered QoS, type hash) and ``schema_definition`` (the
+        ros2msg text) replace what would be derived from the installed message
+        packages, verbatim: used when copying a recording, so nothing is re-derived
+        and types this machine does not have are copied too.
+        """
         type_name = normalize_type_name(type_name)
         known = self._channels.get(topic)
         if known is not None:
@@ -200,7 +214,9 @@ class BagWriter:
             raise BagError(f"topic {topic!r} must be a fully qualified name starting with '/'")
         if qos is not None:
             self._qos[topic] = qos
-        definition = full_message_definition(type_name).encode()
+        definition = (
+            full_message_definition(type_name) if schema_definition is None else schema_definition
+        ).encode()
         ids: list[int] = []
 
         def register() -> None:
@@ -208,12 +224,16 @@ class BagWriter:
             if schema_id is None:
                 schema_id = self._writer.register_schema(type_name, SCHEMA_ENCODING, definition)
                 self._schemas[type_name] = schema_id
-            channel_meta = {
-                "offered_qos_profiles": offered_qos_profiles_yaml(
-                    (self._qos.get(topic, DEFAULT_QOS),)
-                ),
-                "topic_type_hash": type_description_hash(type_name),
-            }
+            channel_meta = (
+                dict(channel_metadata)
+                if channel_metadata is not None
+                else {
+                    "offered_qos_profiles": offered_qos_profiles_yaml(
+                        (self._qos.get(topic, DEFAULT_QOS),)
+                    ),
+                    "topic_type_hash": type_description_hash(type_name),
+                }
+            )
             ids.append(
                 self._writer.register_channel(topic, MESSAGE_ENCODING, schema_id, channel_meta)
             )

@@ -22,6 +22,7 @@ from wr_force_monitor.errors import WrForceMonitorError
 COMMANDS: tuple[str, ...] = (
     "demo",
     "info",
+    "recover",
     "simulate",
     "calibrate",
     "replay",

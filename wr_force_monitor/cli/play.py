@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
+
+from wr_force_monitor.cli.progress import add_progress_argument, message_progress
 
 
 def register(subparsers: Any) -> None:
@@ -27,12 +28,7 @@ def register(subparsers: Any) -> None:
         metavar="S",
         help="wait up to S seconds until every topic has a subscriber",
     )
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar (default: when stderr is a terminal)",
-    )
+    add_progress_argument(p)
     p.add_argument("--ros-args", nargs=argparse.REMAINDER, default=[], help="ROS arguments")
     p.set_defaults(func=run)
 
@@ -41,16 +37,10 @@ def run(args: argparse.Namespace) -> int:
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.utilities import try_shutdown
-    from tqdm import tqdm
 
     from wr_force_monitor.ros.play import play
 
-    show = sys.stderr.isatty() if args.progress is None else bool(args.progress)
-    bar = tqdm(total=0, unit="msg", unit_scale=True, desc="play", disable=not show)
-
-    def progress(done: int, total: int) -> None:
-        bar.total = total
-        bar.update(done - bar.n)
+    bar, progress = message_progress(args, "play")
 
     rclpy.init(args=["play", "--ros-args", *args.ros_args])
     count = 0

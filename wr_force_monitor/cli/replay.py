@@ -7,8 +7,9 @@ writes the node's output topics (``/wr_force_monitor/...``) to OUT.mcap.
 from __future__ import annotations
 
 import argparse
-import sys
 from typing import Any
+
+from wr_force_monitor.cli.progress import add_progress_argument, message_progress
 
 
 def register(subparsers: Any) -> None:
@@ -24,28 +25,16 @@ def register(subparsers: Any) -> None:
     p.add_argument("--params", required=True, metavar="FILE.yaml", help="parameter file")
     p.add_argument("-o", "--output", required=True, metavar="OUT.mcap", help="file to write")
     p.add_argument("--namespace", default="/", help="namespace the sensor topics were recorded in")
-    p.add_argument(
-        "--progress",
-        action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar (default: when stderr is a terminal)",
-    )
+    add_progress_argument(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
-    from tqdm import tqdm
-
     from wr_force_monitor.config.params import load_params
     from wr_force_monitor.ros.replay import replay_file
 
     params = load_params(args.params)
-    show = sys.stderr.isatty() if args.progress is None else bool(args.progress)
-    bar = tqdm(total=0, unit="msg", unit_scale=True, desc="replay", disable=not show)
-
-    def progress(done: int, total: int) -> None:
-        bar.total = total
-        bar.update(done - bar.n)
+    bar, progress = message_progress(args, "replay")
 
     try:
         summary = replay_file(

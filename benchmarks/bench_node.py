@@ -11,7 +11,13 @@ subscribes to the node's safety outputs, all over DDS on loopback.
 - sustained rate: the highest rate at which >= 99 % of the samples come out
   and the p99 latency stays below 20 ms (no backlog building up).
 
+``--outputs all`` subscribes to all eighteen output topics (as a recorder or a
+dashboard would), not only to the one timed. ``--floor`` first runs
+benchmarks/floor_node.py at each rate: the same topics and executor with no
+processing at all, i.e. what rclpy, FastDDS and this script cost by themselves.
+
     .venv/bin/python benchmarks/bench_node.py [--seconds 20] [--rates 100 250 500 1000]
+        [--outputs one|all] [--floor]
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ from __future__ import annotations
 import argparse
 import os
 import signal
+import struct
 import subprocess
 import sys
 import tempfile
@@ -39,6 +46,7 @@ from wr_force_monitor.config.params import load_params  # noqa: E402
 
 DOMAIN = 180 + os.getpid() % 20
 EXECUTOR = os.environ.get("BENCH_NODE_EXECUTOR", "events")
+STAMP = struct.Struct("<iI")
 
 
 def cpu_seconds(pid: int) -> float:
@@ -56,20 +64,26 @@ def spin(ex: Any, ctx: Any) -> None:
         pass
 
 
-def run_rate(rate_hz: float, seconds: float, params_file: Path) -> dict[str, float]:
+def run_rate(
+    rate_hz: float, seconds: float, params_file: Path, *, floor: bool = False, outputs: str = "one"
+) -> dict[str, float]:
     import rclpy
     from geometry_msgs.msg import WrenchStamped
     from rclpy.context import Context
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import qos_profile_sensor_data
+    from sensor_msgs.msg import JointState
 
     params = load_params(params_file)
     n = round(rate_hz * seconds)
     msgs = sensor_messages(params, n, rate_hz=rate_hz, seed=1)
     env = dict(os.environ, ROS_DOMAIN_ID=str(DOMAIN))
-    cmd = [sys.executable, "-m", "wr_force_monitor.cli.main", "node", "--params", str(params_file)]
-    cmd += ["--executor", EXECUTOR]
+    if floor:
+        cmd = [sys.executable, str(ROOT / "benchmarks" / "floor_node.py")]
+    else:
+        cmd = [sys.executable, "-m", "wr_force_monitor.cli.main", "node"]
+    cmd += ["--params", str(params_file), "--executor", EXECUTOR]
     log = Path(os.environ.get("BENCH_NODE_LOG", os.devnull)).open("w")  # noqa: SIM115
     child = subprocess.Popen(cmd, env=env, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
     ctx = Context()
@@ -78,16 +92,29 @@ def run_rate(rate_hz: float, seconds: float, params_file: Path) -> dict[str, flo
     sent: dict[int, int] = {}
     got: dict[int, int] = {}
 
-    def on_output(m: Any) -> None:
-        got.setdefault(m.header.stamp.sec * 10**9 + m.header.stamp.nanosec, time.monotonic_ns())
+    def on_output(data: bytes) -> None:
+        sec, nanosec = STAMP.unpack_from(data, 4)  # after the CDR encapsulation header
+        got.setdefault(sec * 10**9 + nanosec, time.monotonic_ns())
 
-    # the last wheelset's right wrench: published with its safety vector, cheap to deserialize
+    def ignore(data: bytes) -> None:
+        return None
+
+    # timed: the last wheelset's right wrench, published last of its sample's outputs but one
     last_ws = params.vehicle.wheelsets[-1].id
     out_topic = f"/wr_force_monitor/{last_ws}/right/contact_wrench"
-    node.create_subscription(WrenchStamped, out_topic, on_output, 1000)
+    node.create_subscription(WrenchStamped, out_topic, on_output, 1000, raw=True)
+    if outputs == "all":
+        for ws in params.vehicle.wheelsets:
+            for side in ("left", "right"):
+                topic = f"/wr_force_monitor/{ws.id}/{side}/contact_wrench"
+                if topic != out_topic:
+                    node.create_subscription(WrenchStamped, topic, ignore, 1000, raw=True)
+            node.create_subscription(
+                JointState, f"/wr_force_monitor/{ws.id}/safety", ignore, 1000, raw=True
+            )
     types = {t: type(m) for _, t, m in msgs}
     pubs = {t: node.create_publisher(ty, t, qos_profile_sensor_data) for t, ty in types.items()}
-    ex = SingleThreadedExecutor(context=ctx)
+    ex = SingleThreadedExecutor(context=ctx)  # the EventsExecutor holds the GIL while it waits
     ex.add_node(node)
     end = time.monotonic() + 30
     while time.monotonic() < end and not all(p.get_subscription_count() for p in pubs.values()):
@@ -133,14 +160,30 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seconds", type=float, default=20.0)
     ap.add_argument("--rates", type=float, nargs="+", default=[100.0, 250.0, 500.0, 1000.0])
+    ap.add_argument(
+        "--outputs",
+        choices=("one", "all"),
+        default="one",
+        help="subscribe to the timed output only, or to all eighteen",
+    )
+    ap.add_argument("--floor", action="store_true", help="also run the do-nothing floor node")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         params_file = Path(tmp) / "p.yaml"
         params_file.write_text((ROOT / "config" / "ita_tram.yaml").read_text())
         best = 0.0
+        print(f"outputs subscribed: {args.outputs}; executor: {EXECUTOR}", flush=True)
         for rate in args.rates:
             seconds = args.seconds if rate == args.rates[0] else min(args.seconds, 8.0)
-            r = run_rate(rate, seconds, params_file)
+            if args.floor:
+                f = run_rate(rate, seconds, params_file, floor=True, outputs=args.outputs)
+                print(
+                    f"{rate:6.0f} Hz floor node : latency p50 {f['p50_ms']:.2f} ms, "
+                    f"p99 {f['p99_ms']:.2f} ms, node CPU {100 * f['cpu_share']:.1f} % of one core, "
+                    f"{100 * f['received']:.1f} % of samples out",
+                    flush=True,
+                )
+            r = run_rate(rate, seconds, params_file, outputs=args.outputs)
             keeps_up = r["received"] >= 0.99 and r["p99_ms"] < 20.0
             best = rate if keeps_up else best
             print(

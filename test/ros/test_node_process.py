@@ -19,6 +19,7 @@ from test.ros.conftest import ROOT, RosSession, next_domain_id, wait_for, write_
 from test.ros.synthetic import sensor_messages
 from test.ros.test_node_dds import Collector, Feeder, topic_types
 from wr_force_monitor.bag.reader import BagReader
+from wr_force_monitor.bag.recover import recover_bag
 from wr_force_monitor.config.params import MonitorParams
 
 pytestmark = pytest.mark.dds
@@ -129,8 +130,8 @@ def test_kill_9_leaves_a_file_readable_up_to_its_last_chunk(
         n_speed = sum(1 for _ in r.messages(["/speed"]))
     # chunks of 8 kB: at most one chunk of messages is lost
     assert 60 <= n_speed <= 150
-    # rosbags insists on the end magic of a finished file, so the second, independent
-    # reader here is foxglove's streaming reader: every complete chunk, then EndOfFile.
+    # rosbags insists on the end magic of a finished file: first foxglove's streaming
+    # reader, on the file as it was left (every complete chunk, then EndOfFile)...
     streamed, channels = 0, {}
     with path.open("rb") as f, pytest.raises(EndOfFile):  # noqa: PT012
         for record in StreamReader(f, skip_magic=False).records:
@@ -139,3 +140,16 @@ def test_kill_9_leaves_a_file_readable_up_to_its_last_chunk(
             elif isinstance(record, Message) and channels[record.channel_id] == "/speed":
                 streamed += 1
     assert streamed == n_speed
+    # `recover` finishes the file into a bag folder, which rosbags then reads in full
+    fixed = recover_bag(folder, tmp_path / "recovered")
+    assert [f.was_complete for f in fixed.files] == [False]
+    with AnyReader([tmp_path / "recovered"]) as reader:
+        speeds = [
+            reader.deserialize(raw, c.msgtype).twist.linear.x
+            for c, _, raw in reader.messages()
+            if c.topic == "/speed"
+        ]
+    sent = [m.twist.linear.x for _, tp, m in messages if tp == "/speed"]
+    assert len(speeds) == n_speed
+    positions = [sent.index(v) for v in speeds]  # the values sent, in order
+    assert positions == sorted(positions) and len(set(positions)) == len(positions)

@@ -60,6 +60,10 @@ class SteadyStateFilter:
     C: FloatArray  # (n_out, dim_x)
     b: list[FloatArray] = field(init=False)
     a: list[FloatArray] = field(init=False)
+    # b and a of each output as tuples of Python floats, for step_scalar
+    _scalar_coeffs: list[tuple[tuple[float, ...], tuple[float, ...]]] = field(
+        init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         self.b, self.a = [], []
@@ -71,6 +75,10 @@ class SteadyStateFilter:
             den = np.asarray(den, dtype=np.float64)
             self.b.append(np.asarray(num[0], dtype=np.float64) / den[0])
             self.a.append(den / den[0])
+        self._scalar_coeffs = [
+            (tuple(float(x) for x in b), tuple(float(x) for x in a))
+            for b, a in zip(self.b, self.a, strict=True)
+        ]
 
     def initial_states(self, z0: float | FloatArray) -> list[FloatArray]:
         """DF-II-T states for a filter that has seen ``z0`` forever."""
@@ -91,21 +99,25 @@ class SteadyStateFilter:
         """DF-II-T state (Python floats) of one output for a filter that has seen ``z0`` forever."""
         return [float(x) * z0 for x in lfilter_zi(self.b[output], self.a[output])]
 
+    def scalar_coefficients(self, output: int) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """(b, a) of one output as Python floats (a[0] == 1), for callers that inline the step."""
+        return self._scalar_coeffs[output]
+
     def step_scalar(self, output: int, z: float, state: list[float]) -> float:
-        """One sample of one output on Python floats (the streaming fast path); updates ``state``."""
-        b, a = self._coeffs(output)
+        """One sample of one output on Python floats (the streaming fast path); updates ``state``.
+
+        Direct form II transposed, the recursion of lfilter in its order of operations.
+        """
+        b, a = self._scalar_coeffs[output]
         y = b[0] * z + state[0]
         n = len(state)
+        if n == 1:  # the level filters: written out, this runs once per streamed sample
+            state[0] = b[1] * z - a[1] * y
+            return y
         for i in range(n - 1):
             state[i] = b[i + 1] * z + state[i + 1] - a[i + 1] * y
         state[n - 1] = b[n] * z - a[n] * y
         return y
-
-    def _coeffs(self, output: int) -> tuple[list[float], list[float]]:
-        cache = self.__dict__.setdefault("_float_coeffs", {})
-        if output not in cache:
-            cache[output] = ([float(x) for x in self.b[output]], [float(x) for x in self.a[output]])
-        return cache[output]  # type: ignore[no-any-return]
 
 
 @lru_cache(maxsize=64)

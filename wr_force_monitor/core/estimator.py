@@ -14,6 +14,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -274,87 +275,202 @@ def _core(
     }
 
 
-def _core_scalar(
-    params: EstimatorParams,
-    ws: WheelsetParams,
-    f_y: float,
-    f_z: float,
-    dz: tuple[float, float, float, float],
-    rates: tuple[float, float, float, float],
-    v: float,
-    kappa: float,
-    phi: float,
-) -> tuple[dict[str, float], bool]:
-    """:func:`_core` on Python floats: the streaming fast path (tested equal)."""
-    veh = params.vehicle
-    pr = veh.primary
-    dzl, dzr, dyl, dyr = dz
-    rzl, rzr, ryl, ryr = rates
-    Fz_L = ws.static_spring_load_left_n + pr.kz_n_per_m * dzl + pr.cz_n_s_per_m * rzl
-    Fz_R = ws.static_spring_load_right_n + pr.kz_n_per_m * dzr + pr.cz_n_s_per_m * rzr
-    Fy_L = pr.ky_n_per_m * dyl + pr.cy_n_s_per_m * ryl
-    Fy_R = pr.ky_n_per_m * dyr + pr.cy_n_s_per_m * ryr
-    m = ws.mass_kg
-    H = (Fy_L + Fy_R) - m * f_y
-    mean = 0.5 * (m * f_z + Fz_L + Fz_R)
-    roll = (pr.spring_spacing_m / (2.0 * veh.contact_spacing_m)) * (Fz_L - Fz_R) + (
-        veh.wheel_radius_m / veh.contact_spacing_m
-    ) * H
-    Q_L, Q_R = mean + roll, mean - roll
-    right_outer = kappa >= 0.0
-    cp = params.corrections
-    w = min(max(abs(kappa) * cp.full_weight_radius_m, 0.0), 1.0)
-    vk = v * KMH_PER_M_S
-    r_eff = 1.0 / max(abs(kappa), 1.0 / cp.full_weight_radius_m)
-    s0 = veh.rail_centre_distance_m
-    h = s0 * math.sin(phi)
-    h_outer = (-math.copysign(1.0, kappa) * h) if kappa != 0.0 else abs(h)
-    d = 1000.0 * (s0 * v**2 * abs(kappa) / GRAVITY - h_outer)
-    sgn = -1.0 if right_outer else 1.0
-    H_out = sgn * H
-    Q_out, Q_in = (Q_R, Q_L) if right_outer else (Q_L, Q_R)
-    q_sum = Q_out + Q_in
-    unc_out = H_out * (Q_out / q_sum) if q_sum != 0.0 else math.nan
-    unc_in = H_out * (Q_in / q_sum) if q_sum != 0.0 else math.nan
-    dist = params.distribution
-    if cp.enabled:
-        cs = cp.for_wheelset(ws.id)
-        H_out_f = H_out + w * cs.lateral.evaluate_scalar(vk, r_eff, d)
-        Q_out_f = Q_out + w * cs.vertical_outer.evaluate_scalar(vk, r_eff, d)
-        Q_in_f = Q_in + w * cs.vertical_inner.evaluate_scalar(vk, r_eff, d)
-        canted = abs(s0 * math.sin(phi)) * 1000.0 >= dist.canted_threshold_mm
-        y_out, y_in = distribute_scalar(
-            dist.model,
-            dist.for_wheelset(ws.id),
-            H_out_f,
+class _ScalarCore:
+    """:func:`_core` on Python floats for one wheelset: the streaming fast path (tested equal).
+
+    The parameters are read into plain floats once, here, because :meth:`evaluate`
+    runs once per wheelset-sample in the live node, where attribute chains such as
+    ``params.vehicle.primary.kz_n_per_m`` cost more than the arithmetic. Constant
+    subexpressions (the roll lever arms, 1 / R_full) are precomputed; everything
+    that involves a sample keeps the batch code's order of operations.
+    """
+
+    __slots__ = (
+        "_canted_mm",
+        "_corrected",
+        "_cs",
+        "_cy",
+        "_cz",
+        "_dist_model",
+        "_dist_set",
+        "_fz0_L",
+        "_fz0_R",
+        "_k_full",
+        "_ky",
+        "_kz",
+        "_mass",
+        "_r_full",
+        "_roll_dz",
+        "_roll_h",
+        "_s0",
+        "_yq_bound",
+    )
+
+    def __init__(self, params: EstimatorParams, ws: WheelsetParams) -> None:
+        veh, pr, cp, dist = (
+            params.vehicle,
+            params.vehicle.primary,
+            params.corrections,
+            params.distribution,
+        )
+        self._fz0_L, self._fz0_R = ws.static_spring_load_left_n, ws.static_spring_load_right_n
+        self._kz, self._cz = pr.kz_n_per_m, pr.cz_n_s_per_m
+        self._ky, self._cy = pr.ky_n_per_m, pr.cy_n_s_per_m
+        self._mass = ws.mass_kg
+        self._roll_dz = pr.spring_spacing_m / (2.0 * veh.contact_spacing_m)
+        self._roll_h = veh.wheel_radius_m / veh.contact_spacing_m
+        self._r_full = cp.full_weight_radius_m
+        self._k_full = 1.0 / cp.full_weight_radius_m
+        self._s0 = veh.rail_centre_distance_m
+        self._corrected = cp.enabled
+        self._cs = cp.for_wheelset(ws.id)
+        self._dist_model = dist.model
+        self._dist_set = dist.for_wheelset(ws.id)
+        self._canted_mm = dist.canted_threshold_mm
+        self._yq_bound = inner_yq_bound(veh)
+
+    def evaluate(
+        self,
+        f_y: float,
+        f_z: float,
+        dzl: float,
+        dzr: float,
+        dyl: float,
+        dyr: float,
+        rzl: float,
+        rzr: float,
+        ryl: float,
+        ryr: float,
+        v: float,
+        kappa: float,
+        phi: float,
+    ) -> _CoreValues:
+        """The values of :class:`SampleEstimate` from ``H`` to ``deficiency_mm``, in its order."""
+        Fz_L = self._fz0_L + self._kz * dzl + self._cz * rzl
+        Fz_R = self._fz0_R + self._kz * dzr + self._cz * rzr
+        Fy_L = self._ky * dyl + self._cy * ryl
+        Fy_R = self._ky * dyr + self._cy * ryr
+        m = self._mass
+        H = (Fy_L + Fy_R) - m * f_y
+        mean = 0.5 * (m * f_z + Fz_L + Fz_R)
+        roll = self._roll_dz * (Fz_L - Fz_R) + self._roll_h * H
+        Q_L, Q_R = mean + roll, mean - roll
+        right_outer = kappa >= 0.0
+        ak = abs(kappa)
+        w = ak * self._r_full  # curve_weight: clip(|kappa| R_full, 0, 1), |kappa| R_full >= 0
+        if w > 1.0:
+            w = 1.0
+        vk = v * KMH_PER_M_S
+        r_eff = 1.0 / (self._k_full if self._k_full > ak else ak)  # capped_radius_m
+        s0 = self._s0
+        h = s0 * math.sin(phi)
+        # cant_excess_outer_m: -sign(kappa) h in a curve, |h| on tangent track
+        h_outer = -h if kappa > 0.0 else (h if kappa < 0.0 else abs(h))
+        d = 1000.0 * (s0 * v**2 * ak / GRAVITY - h_outer)
+        sgn = -1.0 if right_outer else 1.0
+        H_out = sgn * H
+        Q_out, Q_in = (Q_R, Q_L) if right_outer else (Q_L, Q_R)
+        q_sum = Q_out + Q_in
+        if q_sum != 0.0:
+            unc_out, unc_in = H_out * (Q_out / q_sum), H_out * (Q_in / q_sum)
+        else:
+            unc_out = unc_in = math.nan
+        if self._corrected:
+            cs = self._cs
+            H_out_f = H_out + w * cs.lateral.evaluate_scalar(vk, r_eff, d)
+            Q_out_f = Q_out + w * cs.vertical_outer.evaluate_scalar(vk, r_eff, d)
+            Q_in_f = Q_in + w * cs.vertical_inner.evaluate_scalar(vk, r_eff, d)
+            canted = abs(h) * 1000.0 >= self._canted_mm
+            y_out, y_in = distribute_scalar(
+                self._dist_model,
+                self._dist_set,
+                H_out_f,
+                Q_out_f,
+                Q_in_f,
+                w,
+                canted,
+                vk,
+                r_eff,
+                d,
+                self._yq_bound,
+            )
+        else:
+            H_out_f, Q_out_f, Q_in_f, y_out, y_in = H_out, Q_out, Q_in, unc_out, unc_in
+        if right_outer:
+            return (
+                sgn * H_out_f,
+                Q_in_f,
+                Q_out_f,
+                sgn * y_in,
+                sgn * y_out,
+                H,
+                Q_L,
+                Q_R,
+                sgn * unc_in,
+                sgn * unc_out,
+                True,
+                w,
+                vk,
+                r_eff,
+                d,
+            )
+        return (
+            sgn * H_out_f,
             Q_out_f,
             Q_in_f,
+            sgn * y_out,
+            sgn * y_in,
+            H,
+            Q_L,
+            Q_R,
+            sgn * unc_out,
+            sgn * unc_in,
+            False,
             w,
-            canted,
             vk,
             r_eff,
             d,
-            inner_yq_bound(veh),
         )
-    else:
-        H_out_f, Q_out_f, Q_in_f, y_out, y_in = H_out, Q_out, Q_in, unc_out, unc_in
-    out = {
-        "H": sgn * H_out_f,
-        "Q_L": Q_in_f if right_outer else Q_out_f,
-        "Q_R": Q_out_f if right_outer else Q_in_f,
-        "Y_L": sgn * (y_in if right_outer else y_out),
-        "Y_R": sgn * (y_out if right_outer else y_in),
-        "H_unc": H,
-        "Q_L_unc": Q_L,
-        "Q_R_unc": Q_R,
-        "Y_L_unc": sgn * (unc_in if right_outer else unc_out),
-        "Y_R_unc": sgn * (unc_out if right_outer else unc_in),
-        "weight": w,
-        "speed_kmh": vk,
-        "radius_m": r_eff,
-        "deficiency_mm": d,
-    }
-    return out, right_outer
+
+
+#: H, Q_L, Q_R, Y_L, Y_R, H_unc, Q_L_unc, Q_R_unc, Y_L_unc, Y_R_unc, outer_is_right,
+#: weight, speed_kmh, radius_m, deficiency_mm
+_CoreValues = tuple[
+    float,
+    float,
+    float,
+    float,
+    float,
+    float,
+    float,
+    float,
+    float,
+    float,
+    bool,
+    float,
+    float,
+    float,
+    float,
+]
+_NAN = math.nan
+#: The core values of an invalid sample: NaN numbers, the right wheel outer by convention.
+_INVALID_CORE: _CoreValues = (
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+    True,
+    _NAN,
+    _NAN,
+    _NAN,
+    _NAN,
+)
 
 
 def inner_yq_bound(vehicle: VehicleParams) -> float:
@@ -477,9 +593,12 @@ def _limits(params: EstimatorParams, ws: WheelsetParams) -> WheelsetLimits:
     )
 
 
-@dataclass(frozen=True)
-class SampleEstimate:
-    """One sample of :class:`WheelsetEstimate` (floats), with its safety sample."""
+class SampleEstimate(NamedTuple):
+    """One sample of :class:`WheelsetEstimate` (floats), with its safety sample.
+
+    A NamedTuple, not a frozen dataclass: one is built per streamed sample and
+    positional tuple construction is several times cheaper.
+    """
 
     t_s: float
     valid: bool
@@ -508,6 +627,10 @@ class StreamingEstimator:
     Keeps the Kalman filter states, the distance travelled, the 2 m windows
     and the alarm latches. ``rates`` given per sample skip the filter for that
     sample's damping forces (the filter still runs, so switching is smooth).
+
+    :meth:`push` runs once per wheelset-sample in the live node; it is written
+    flat (no per-sample containers, the four rate filters stepped inline) because
+    there the cost is CPython's per-call and per-object overhead, not arithmetic.
     """
 
     def __init__(
@@ -519,11 +642,19 @@ class StreamingEstimator:
         self._filter = rate_filter(
             1.0 / c.nominal_rate_hz, c.deflection_noise_m, c.deflection_accel_m_s2
         )
-        self._states: list[list[float]] | None = None
+        # the rate output of the constant-velocity filter, direct form II transposed
+        b, a = self._filter.scalar_coefficients(1)
+        if len(b) != 3 or len(a) != 3:  # pragma: no cover - a two-state model has order 2
+            raise RuntimeError(f"rate filter of order {len(a) - 1}, expected 2")
+        self._rate_coeffs = (b[0], b[1], b[2], a[1], a[2])
+        self._rate_zi = tuple(self._filter.initial_state_scalar(1, 1.0))
+        # DF-II-T states (two per deflection: dz_L, dz_R, dy_L, dy_R); None before a good sample
+        self._states: tuple[float, float, float, float, float, float, float, float] | None = None
         self._last_pos = (0.0, 0.0, 0.0, 0.0)
         self._distance = start_distance_m
         self._last_t: float | None = None
         self._last_v = 0.0
+        self._core = _ScalarCore(params, self.wheelset)
         self._safety = SafetyStream(_limits(params, self.wheelset), params.safety)
 
     def set_safety(self, safety: SafetyParams) -> None:
@@ -533,11 +664,7 @@ class StreamingEstimator:
         window length itself changes.
         """
         self.params = replace(self.params, safety=safety)
-        limits = _limits(self.params, self.wheelset)
-        if safety.window_length_m != self._safety.params.window_length_m:
-            self._safety = SafetyStream(limits, safety)
-        else:
-            self._safety.params, self._safety.limits = safety, limits
+        self._safety.set_limits(_limits(self.params, self.wheelset), safety)
 
     def push(
         self,
@@ -554,85 +681,103 @@ class StreamingEstimator:
         rates: tuple[float, float, float, float] | None = None,
         distance_m: float | None = None,
     ) -> SampleEstimate:
-        values = (t_s, f_y, f_z, dz_L, dz_R, dy_L, dy_R, speed_m_s, curvature, cant_angle)
-        good = all(math.isfinite(x) for x in values) and speed_m_s >= 0.0
-        if rates is not None:
-            good = good and all(math.isfinite(x) for x in rates)
+        isfinite = math.isfinite
+        good = (
+            isfinite(t_s)
+            and isfinite(f_y)
+            and isfinite(f_z)
+            and isfinite(dz_L)
+            and isfinite(dz_R)
+            and isfinite(dy_L)
+            and isfinite(dy_R)
+            and isfinite(speed_m_s)
+            and isfinite(curvature)
+            and isfinite(cant_angle)
+            and speed_m_s >= 0.0
+        )
+        if good and rates is not None:
+            good = (
+                isfinite(rates[0])
+                and isfinite(rates[1])
+                and isfinite(rates[2])
+                and isfinite(rates[3])
+            )
         if good:
             self._last_pos = (dz_L, dz_R, dy_L, dy_R)
-        if self._states is None and good:
-            self._states = [self._filter.initial_state_scalar(1, z) for z in self._last_pos]
-        if self._states is not None:
-            f, lp, st = self._filter, self._last_pos, self._states
-            est = (
-                f.step_scalar(1, lp[0], st[0]),
-                f.step_scalar(1, lp[1], st[1]),
-                f.step_scalar(1, lp[2], st[2]),
-                f.step_scalar(1, lp[3], st[3]),
+        states = self._states
+        if states is None and good:
+            # the filter starts as if the first good positions had been constant forever
+            z0, z1 = self._rate_zi
+            states = (
+                z0 * dz_L,
+                z1 * dz_L,
+                z0 * dz_R,
+                z1 * dz_R,
+                z0 * dy_L,
+                z1 * dy_L,
+                z0 * dy_R,
+                z1 * dy_R,
+            )
+        if states is not None:
+            # SteadyStateFilter.step_scalar(1, ...) for the four deflections, written out:
+            # y = b0 z + s0; s0 = b1 z + s1 - a1 y; s1 = b2 z - a2 y (lfilter's order)
+            b0, b1, b2, a1, a2 = self._rate_coeffs
+            p0, p1, p2, p3 = self._last_pos
+            s0, s1, s2, s3, s4, s5, s6, s7 = states
+            y0 = b0 * p0 + s0
+            y1 = b0 * p1 + s2
+            y2 = b0 * p2 + s4
+            y3 = b0 * p3 + s6
+            self._states = (
+                b1 * p0 + s1 - a1 * y0,
+                b2 * p0 - a2 * y0,
+                b1 * p1 + s3 - a1 * y1,
+                b2 * p1 - a2 * y1,
+                b1 * p2 + s5 - a1 * y2,
+                b2 * p2 - a2 * y2,
+                b1 * p3 + s7 - a1 * y3,
+                b2 * p3 - a2 * y3,
             )
         else:
-            est = (0.0, 0.0, 0.0, 0.0)
-        r = rates if rates is not None else est
+            y0 = y1 = y2 = y3 = 0.0
         v = speed_m_s if good else 0.0
         # distance: trapezoidal rule, the same sequence of operations as distance_travelled()
         if distance_m is not None:
             self._distance = distance_m
         elif self._last_t is not None:
-            step = 0.5 * (v + self._last_v) * (t_s - self._last_t)
-            self._distance = float(np.float64(self._distance) + np.float64(step))
+            self._distance = self._distance + 0.5 * (v + self._last_v) * (t_s - self._last_t)
         self._last_t, self._last_v = t_s, v
-        kappa = curvature if good else 0.0
-        phi = cant_angle if good else 0.0
         if good:
-            vals, right = _core_scalar(
-                self.params,
-                self.wheelset,
-                f_y,
-                f_z,
-                (dz_L, dz_R, dy_L, dy_R),
-                r,
-                speed_m_s,
-                kappa,
-                phi,
+            if rates is not None:
+                y0, y1, y2, y3 = rates
+            kappa = curvature
+            core = self._core.evaluate(
+                f_y, f_z, dz_L, dz_R, dy_L, dy_R, y0, y1, y2, y3, speed_m_s, curvature, cant_angle
             )
         else:
-            vals = {
-                k: math.nan
-                for k in (
-                    "H",
-                    "Q_L",
-                    "Q_R",
-                    "Y_L",
-                    "Y_R",
-                    "H_unc",
-                    "Q_L_unc",
-                    "Q_R_unc",
-                    "Y_L_unc",
-                    "Y_R_unc",
-                    "weight",
-                    "speed_kmh",
-                    "radius_m",
-                    "deficiency_mm",
-                )
-            }
-            right = True
-        safety = self._safety.push(
-            t_s,
-            self._distance,
-            v,
-            kappa,
-            vals["H"],
-            vals["Y_L"],
-            vals["Y_R"],
-            vals["Q_L"],
-            vals["Q_R"],
-            good,
-        )
+            kappa = 0.0
+            core = _INVALID_CORE
+        H, Q_L, Q_R, Y_L, Y_R, H_unc, Q_L_unc, Q_R_unc, Y_L_unc, Y_R_unc, right, w, vk, r, d = core
+        distance = self._distance
+        safety = self._safety.push(t_s, distance, v, kappa, H, Y_L, Y_R, Q_L, Q_R, good)
         return SampleEstimate(
-            t_s=t_s,
-            valid=good,
-            outer_is_right=right,
-            distance_m=self._distance,
-            safety=safety,
-            **vals,
+            t_s,
+            good,
+            H,
+            Q_L,
+            Q_R,
+            Y_L,
+            Y_R,
+            H_unc,
+            Q_L_unc,
+            Q_R_unc,
+            Y_L_unc,
+            Y_R_unc,
+            right,
+            w,
+            vk,
+            r,
+            d,
+            distance,
+            safety,
         )

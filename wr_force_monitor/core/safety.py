@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any, NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -143,39 +144,60 @@ def sliding_mean_distance(
 
 
 class SlidingMeanDistance:
-    """Streaming form of :func:`sliding_mean_distance` (bitwise equal)."""
+    """Streaming form of :func:`sliding_mean_distance` (bitwise equal).
+
+    History is kept per *distinct* distance: consecutive samples at one
+    distance (standstill) enter and leave the window together, so they share
+    one entry holding the running sums before the first of them. Memory is
+    therefore bounded by the samples of one window, also when the vehicle
+    stands still for hours.
+    """
+
+    __slots__ = ("_before", "_count", "_dist", "_start", "_sum", "window_m")
 
     def __init__(self, window_m: float) -> None:
         self.window_m = window_m
-        self._dist: list[float] = []
-        self._csum: list[float] = [0.0]
-        self._ccount: list[int] = [0]
-        self._start = 0  # index into samples of the first sample inside the window
+        self._dist: list[float] = []  # distinct distances, in arrival order
+        self._before: list[tuple[float, int]] = []  # (sum, count) before each entry
+        self._sum = 0.0  # running sum of the finite values (np.cumsum's order)
+        self._count = 0
+        self._start = 0  # first entry inside the window
 
     def push(self, value: float, distance_m: float) -> float:
-        good = math.isfinite(value)
-        # np.cumsum adds in float64 left to right: same as this running sum
-        self._csum.append(float(np.float64(self._csum[-1]) + np.float64(value if good else 0.0)))
-        self._ccount.append(self._ccount[-1] + (1 if good else 0))
-        self._dist.append(distance_m)
+        dist = self._dist
+        if not dist or distance_m != dist[-1]:
+            dist.append(distance_m)
+            self._before.append((self._sum, self._count))
+        # Skipping the 0.0 np.cumsum adds for a NaN is bitwise the same: a sum
+        # that starts at +0.0 never becomes -0.0, and x + 0.0 == x otherwise.
+        if math.isfinite(value):
+            self._sum += value
+            self._count += 1
         lower = distance_m - self.window_m
-        while self._start < len(self._dist) and self._dist[self._start] <= lower:
-            self._start += 1
-        i = len(self._dist)
-        n = self._ccount[i] - self._ccount[self._start]
-        mean = (self._csum[i] - self._csum[self._start]) / n if n > 0 else math.nan
-        self._trim()
+        start, n = self._start, len(dist)
+        while start < n and dist[start] <= lower:
+            start += 1
+        self._start = start
+        if start == n:  # only with a window of length <= 0: nothing inside
+            return math.nan
+        s0, n0 = self._before[start]
+        k = self._count - n0
+        mean = (self._sum - s0) / k if k > 0 else math.nan
+        if start > _TRIM_AFTER:
+            _drop_front(start, dist, self._before)
+            self._start = 0
         return mean
 
-    def _trim(self) -> None:
-        # Drop history before the window so memory stays bounded on long runs.
-        # Keep the running sums' absolute values (no re-basing) for bitwise equality.
-        if self._start > 4096:
-            k = self._start
-            del self._dist[:k]
-            del self._csum[:k]
-            del self._ccount[:k]
-            self._start = 0
+
+#: Entries before the window are dropped in blocks of this many (amortised cost).
+_TRIM_AFTER = 4096
+
+
+def _drop_front(k: int, *histories: list[Any]) -> None:
+    # Drop history before the window so memory stays bounded on long runs.
+    # The running sums keep their absolute values (no re-basing) for bitwise equality.
+    for h in histories:
+        del h[:k]
 
 
 def hysteresis_state(
@@ -380,25 +402,12 @@ def _result(
     )
 
 
-class _Latch:
-    """Set/reset latch of :func:`hysteresis_state` for one sample at a time."""
+class SafetySample(NamedTuple):
+    """One sample of :class:`SafetyResult` (floats; NaN where undefined).
 
-    __slots__ = ("on",)
-
-    def __init__(self) -> None:
-        self.on = False
-
-    def update(self, set_: bool, reset: bool) -> bool:
-        if set_:
-            self.on = True
-        elif reset:
-            self.on = False
-        return self.on
-
-
-@dataclass(frozen=True)
-class SafetySample:
-    """One sample of :class:`SafetyResult` (floats; NaN where undefined)."""
+    A NamedTuple, not a frozen dataclass: one is built per streamed sample, and
+    positional tuple construction costs a seventh of a frozen dataclass's.
+    """
 
     yq_L: float
     yq_R: float
@@ -418,17 +427,155 @@ class SafetySample:
     worst: int
 
 
+_NAN5 = (math.nan, math.nan, math.nan, math.nan, math.nan)
+
+
+class _FiveSlidingMeans:
+    """The five sliding means of :class:`SafetyStream` over one distance axis.
+
+    Equal to five :class:`SlidingMeanDistance` (bitwise) but with one history
+    of distances and one window-start search for all five: the per-sample cost
+    of the live node is dominated by Python overhead, so the five channels are
+    written out instead of looped over.
+    """
+
+    __slots__ = ("_before", "_dist", "_start", "_totals", "window_m")
+
+    def __init__(self, window_m: float) -> None:
+        self.window_m = window_m
+        self._dist: list[float] = []  # distinct distances (see SlidingMeanDistance)
+        # running (sum0..sum4, count0..count4); before[i]: the totals before entry i
+        self._totals: tuple[float, float, float, float, float, int, int, int, int, int] = (
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0,
+            0,
+            0,
+            0,
+            0,
+        )
+        self._before: list[tuple[float, float, float, float, float, int, int, int, int, int]] = []
+        self._start = 0
+
+    def push(
+        self, distance_m: float, x0: float, x1: float, x2: float, x3: float, x4: float
+    ) -> tuple[float, float, float, float, float]:
+        dist, totals = self._dist, self._totals
+        if not dist or distance_m != dist[-1]:
+            dist.append(distance_m)
+            self._before.append(totals)  # tuples are immutable: no copy needed
+        s0, s1, s2, s3, s4, n0, n1, n2, n3, n4 = totals
+        isfinite = math.isfinite
+        if isfinite(x0):
+            s0 += x0
+            n0 += 1
+        if isfinite(x1):
+            s1 += x1
+            n1 += 1
+        if isfinite(x2):
+            s2 += x2
+            n2 += 1
+        if isfinite(x3):
+            s3 += x3
+            n3 += 1
+        if isfinite(x4):
+            s4 += x4
+            n4 += 1
+        self._totals = (s0, s1, s2, s3, s4, n0, n1, n2, n3, n4)
+        lower = distance_m - self.window_m
+        start, n = self._start, len(dist)
+        while start < n and dist[start] <= lower:
+            start += 1
+        self._start = start
+        if start == n:  # only with a window of length <= 0: nothing inside
+            return _NAN5
+        b0, b1, b2, b3, b4, c0, c1, c2, c3, c4 = self._before[start]
+        nan = math.nan
+        k0, k1, k2, k3, k4 = n0 - c0, n1 - c1, n2 - c2, n3 - c3, n4 - c4
+        means = (
+            (s0 - b0) / k0 if k0 > 0 else nan,
+            (s1 - b1) / k1 if k1 > 0 else nan,
+            (s2 - b2) / k2 if k2 > 0 else nan,
+            (s3 - b3) / k3 if k3 > 0 else nan,
+            (s4 - b4) / k4 if k4 > 0 else nan,
+        )
+        if start > _TRIM_AFTER:
+            _drop_front(start, dist, self._before)
+            self._start = 0
+        return means
+
+
+#: Columns of :data:`CRITERIA` judged by a ratio with a WARN and an ERROR latch.
+_RATIO_CRITERIA = (0, 1, 4, 5, 6)
+
+
 class SafetyStream:
-    """Sample-by-sample form of :func:`assess` (same numbers, identical levels)."""
+    """Sample-by-sample form of :func:`assess` (same numbers, identical levels).
+
+    One :meth:`push` per wheelset-sample in the live node, so it is written for
+    CPython: the limits are turned into plain floats once (:meth:`set_limits`),
+    the alarm latches are lists of bools, and the loops run over constant tuples.
+    """
+
+    __slots__ = (
+        "_climb_limit_s",
+        "_climb_start_L",
+        "_climb_start_R",
+        "_err",
+        "_err_reset",
+        "_means",
+        "_min_speed",
+        "_nadal",
+        "_prudhomme",
+        "_q0_L",
+        "_q0_R",
+        "_small_radius_curvature",
+        "_unloading_limit",
+        "_use_nadal",
+        "_warn",
+        "_warn_fraction",
+        "_warn_reset",
+        "_yq_large",
+        "_yq_small",
+        "limits",
+        "params",
+    )
 
     def __init__(self, limits: WheelsetLimits, params: SafetyParams) -> None:
-        self.limits = limits
-        self.params = params
-        L = params.window_length_m
-        self._means = [SlidingMeanDistance(L) for _ in range(5)]
-        self._warn = [_Latch() for _ in CRITERIA]
-        self._err = [_Latch() for _ in CRITERIA]
-        self._climb_start: list[float | None] = [None, None]
+        self._restart(params.window_length_m)
+        self.set_limits(limits, params)
+
+    def _restart(self, window_m: float) -> None:
+        self._means = _FiveSlidingMeans(window_m)
+        self._warn = [False] * len(CRITERIA)  # latches of hysteresis_state
+        self._err = [False] * len(CRITERIA)
+        self._climb_start_L: float | None = None
+        self._climb_start_R: float | None = None
+
+    def set_limits(self, limits: WheelsetLimits, params: SafetyParams) -> None:
+        """New limits at run time: latches and windows carry on.
+
+        A new window length restarts the windows and the latches (the old
+        windows' sums mean nothing for the new length).
+        """
+        if params.window_length_m != self._means.window_m:
+            self._restart(params.window_length_m)
+        self.limits, self.params = limits, params
+        self._q0_L, self._q0_R = limits.Q0_L, limits.Q0_R
+        self._nadal, self._prudhomme = limits.nadal, limits.prudhomme_n
+        self._yq_small = params.yq_limit_small_radius
+        self._yq_large = params.yq_limit_large_radius
+        self._small_radius_curvature = 1.0 / params.yq_radius_boundary_m
+        self._min_speed = params.min_speed_m_s
+        self._unloading_limit = params.unloading_limit
+        self._warn_fraction = params.warn_fraction
+        self._warn_reset = params.warn_fraction - params.hysteresis_fraction
+        self._err_reset = 1.0 - params.hysteresis_fraction
+        self._use_nadal = params.use_nadal_for_flange_climb
+        self._climb_limit_s = params.flange_climb_duration_s - DURATION_EPS_S
 
     def push(
         self,
@@ -443,94 +590,120 @@ class SafetyStream:
         Q_R: float,
         valid: bool,
     ) -> SafetySample:
-        p, lim = self.params, self.limits
         nan = math.nan
+        isfinite = math.isfinite
         if valid:
             yq_l = Y_L / Q_L if Q_L > 0.0 else nan
             yq_r = -Y_R / Q_R if Q_R > 0.0 else nan
-            un_l = (lim.Q0_L - Q_L) / lim.Q0_L
-            un_r = (lim.Q0_R - Q_R) / lim.Q0_R
+            q0_l, q0_r = self._q0_L, self._q0_R
+            un_l = (q0_l - Q_L) / q0_l
+            un_r = (q0_r - Q_R) / q0_r
             h = H
+            lifted = Q_L <= 0.0 or Q_R <= 0.0
+            lift_ratio = 1.0 if lifted else 0.0
         else:
-            yq_l = yq_r = un_l = un_r = h = nan
-        m = [
-            mean.push(x, distance_m)
-            for mean, x in zip(self._means, (yq_l, yq_r, un_l, un_r, h), strict=True)
-        ]
-        yq_lim = (
-            p.yq_limit_small_radius
-            if abs(curvature) > 1.0 / p.yq_radius_boundary_m
-            else p.yq_limit_large_radius
+            yq_l = yq_r = un_l = un_r = h = lift_ratio = nan
+            lifted = False
+        m_yq_l, m_yq_r, m_un_l, m_un_r, m_h = self._means.push(
+            distance_m, yq_l, yq_r, un_l, un_r, h
         )
-        moving = speed_m_s >= p.min_speed_m_s
-
-        def moving_only(r: float) -> float:
-            return r if (moving or not math.isfinite(r)) else 0.0
-
-        lifted = valid and (Q_L <= 0.0 or Q_R <= 0.0)
+        yq_lim = self._yq_small if abs(curvature) > self._small_radius_curvature else self._yq_large
+        moving = speed_m_s >= self._min_speed
+        nadal = self._nadal
+        r0, r1 = m_yq_l / yq_lim, m_yq_r / yq_lim
+        r2, r3 = yq_l / nadal, yq_r / nadal
+        if not moving:  # no Y/Q alarm at standstill; NaN stays NaN (holds the level)
+            r0 = 0.0 if isfinite(r0) else r0
+            r1 = 0.0 if isfinite(r1) else r1
+            r2 = 0.0 if isfinite(r2) else r2
+            r3 = 0.0 if isfinite(r3) else r3
         ratios = (
-            moving_only(m[0] / yq_lim),
-            moving_only(m[1] / yq_lim),
-            moving_only(yq_l / lim.nadal),
-            moving_only(yq_r / lim.nadal),
-            m[2] / p.unloading_limit,
-            m[3] / p.unloading_limit,
-            abs(m[4]) / lim.prudhomme_n,
-            (1.0 if lifted else 0.0) if valid else nan,
+            r0,
+            r1,
+            r2,
+            r3,
+            m_un_l / self._unloading_limit,
+            m_un_r / self._unloading_limit,
+            abs(m_h) / self._prudhomme,
+            lift_ratio,
         )
-        durations = []
-        for side, yq in ((0, yq_l), (1, yq_r)):
-            climbing = moving and yq > lim.nadal  # NaN compares False
-            if climbing:
-                if self._climb_start[side] is None:
-                    self._climb_start[side] = t_s
-                start = self._climb_start[side]
-                durations.append(t_s - start if start is not None else 0.0)
-            else:
-                self._climb_start[side] = None
-                durations.append(0.0)
-        wf, hf = p.warn_fraction, p.hysteresis_fraction
-        levels = []
-        for j, r in enumerate(ratios):
-            fin = math.isfinite(r)
-            if j in (0, 1, 4, 5, 6):
-                w = self._warn[j].update(fin and r >= wf, fin and r < wf - hf)
-                e = self._err[j].update(fin and r >= 1.0, fin and r < 1.0 - hf)
-                levels.append(ERROR if e else (WARN if w else OK))
-            elif j in (2, 3):
-                w = self._warn[j].update(fin and r >= 1.0, fin and r < 1.0 - hf)
-                e = (
-                    self._err[j].update(
-                        durations[j - 2] >= p.flange_climb_duration_s - DURATION_EPS_S,
-                        fin and r < 1.0 - hf,
-                    )
-                    if p.use_nadal_for_flange_climb
-                    else False
-                )
-                levels.append(ERROR if e else (WARN if w else OK))
-            else:
-                levels.append(ERROR if lifted else OK)
-        level = max(levels)
-        keys = [
-            lv * 1000.0 + (min(max(r, -1e2), 1e2) if math.isfinite(r) else -1e3)
-            for lv, r in zip(levels, ratios, strict=True)
-        ]
-        worst = max(range(len(keys)), key=lambda i: (keys[i], -i))
+        # time above Nadal (duration_true_s); NaN compares False
+        if moving and yq_l > nadal:
+            if self._climb_start_L is None:
+                self._climb_start_L = t_s
+            climb_l = t_s - self._climb_start_L
+        else:
+            self._climb_start_L = None
+            climb_l = 0.0
+        if moving and yq_r > nadal:
+            if self._climb_start_R is None:
+                self._climb_start_R = t_s
+            climb_r = t_s - self._climb_start_R
+        else:
+            self._climb_start_R = None
+            climb_r = 0.0
+        # latches of hysteresis_state: set wins over reset, a NaN ratio holds the level
+        warn, err = self._warn, self._err
+        wf, warn_reset, err_reset = self._warn_fraction, self._warn_reset, self._err_reset
+        levels = [OK] * 8
+        for j in _RATIO_CRITERIA:
+            r = ratios[j]
+            if isfinite(r):
+                if r >= wf:
+                    warn[j] = True
+                elif r < warn_reset:
+                    warn[j] = False
+                if r >= 1.0:
+                    err[j] = True
+                elif r < err_reset:
+                    err[j] = False
+            levels[j] = ERROR if err[j] else (WARN if warn[j] else OK)
+        # flange climb: WARN above Nadal, ERROR after the duration
+        for j, climb_s in ((2, climb_l), (3, climb_r)):
+            r = ratios[j]
+            fin = isfinite(r)
+            if fin:
+                if r >= 1.0:
+                    warn[j] = True
+                elif r < err_reset:
+                    warn[j] = False
+            e = False
+            if self._use_nadal:
+                if climb_s >= self._climb_limit_s:
+                    err[j] = True
+                elif fin and r < err_reset:
+                    err[j] = False
+                e = err[j]
+            levels[j] = ERROR if e else (WARN if warn[j] else OK)
+        if lifted:
+            levels[7] = ERROR
+        # worst: highest level, then highest clipped finite ratio; the first on ties
+        # (the same keys as _result(), compared exactly as np.argmax does)
+        level, worst, best = OK, 0, -math.inf
+        for j in range(8):
+            r, lv = ratios[j], levels[j]
+            key = lv * 1000.0 + (
+                (-1e2 if r < -1e2 else (1e2 if r > 1e2 else r)) if isfinite(r) else -1e3
+            )
+            if key > best:
+                best, worst = key, j
+            if lv > level:
+                level = lv
         return SafetySample(
-            yq_L=yq_l,
-            yq_R=yq_r,
-            yq_mean_L=m[0],
-            yq_mean_R=m[1],
-            yq_limit=yq_lim,
-            unloading_L=un_l,
-            unloading_R=un_r,
-            unloading_mean_L=m[2],
-            unloading_mean_R=m[3],
-            H_mean=m[4],
-            flange_climb_s_L=durations[0],
-            flange_climb_s_R=durations[1],
-            ratios=ratios,
-            levels=tuple(levels),
-            level=level,
-            worst=worst,
+            yq_l,
+            yq_r,
+            m_yq_l,
+            m_yq_r,
+            yq_lim,
+            un_l,
+            un_r,
+            m_un_l,
+            m_un_r,
+            m_h,
+            climb_l,
+            climb_r,
+            ratios,
+            tuple(levels),
+            level,
+            worst,
         )

@@ -17,7 +17,8 @@ through the transitions.
 from __future__ import annotations
 
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -47,6 +48,12 @@ BASIS_TERMS: Mapping[str, BasisFunction] = {
 }
 
 BASIS_UNITS = "V [km/h], R [m], d [mm]"
+
+# The same functions typed for Python floats (they are written to work on both), by index.
+_SCALAR_BASIS: tuple[Callable[[float, float, float], float], ...] = tuple(
+    cast(Callable[[float, float, float], float], f) for f in BASIS_TERMS.values()
+)
+_BASIS_INDEX = {name: i for i, name in enumerate(BASIS_TERMS)}
 
 
 def check_basis(names: tuple[str, ...] | list[str]) -> list[str]:
@@ -79,6 +86,7 @@ class LinearModel:
 
     basis: tuple[str, ...]
     coefficients: tuple[float, ...]
+    _scalar_terms: tuple[tuple[int, float], ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         unknown = check_basis(self.basis)
@@ -86,6 +94,15 @@ class LinearModel:
             raise ValueError(f"unknown basis term(s) {unknown}; known: {', '.join(BASIS_TERMS)}")
         if len(self.basis) != len(self.coefficients):
             raise ValueError("basis and coefficients must have the same length")
+        # For evaluate_scalar: the non-zero terms as (index into _SCALAR_BASIS, coefficient),
+        # found once here instead of on every streamed sample. Plain ints and floats, so
+        # the model still pickles (process pools) and compares by its fields only.
+        terms = tuple(
+            (_BASIS_INDEX[name], float(c))
+            for name, c in zip(self.basis, self.coefficients, strict=True)
+            if c != 0.0
+        )
+        object.__setattr__(self, "_scalar_terms", terms)
 
     @classmethod
     def zero(cls, basis: tuple[str, ...] = ()) -> LinearModel:
@@ -106,9 +123,8 @@ class LinearModel:
     def evaluate_scalar(self, speed_kmh: float, radius_m: float, deficiency_mm: float) -> float:
         """The same sum on Python floats (the streaming fast path)."""
         out = 0.0
-        for name, c in zip(self.basis, self.coefficients, strict=True):
-            if c != 0.0:
-                out = out + c * float(BASIS_TERMS[name](speed_kmh, radius_m, deficiency_mm))  # type: ignore[arg-type]
+        for index, c in self._scalar_terms:
+            out = out + c * _SCALAR_BASIS[index](speed_kmh, radius_m, deficiency_mm)
         return out
 
 

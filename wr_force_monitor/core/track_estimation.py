@@ -89,10 +89,13 @@ def onboard_track(
 class OnboardTrackStream:
     """:func:`onboard_track` one sample at a time on Python floats (equal numbers)."""
 
+    __slots__ = ("_c_state", "_cf", "_held_kappa", "_k_state", "_kf", "_min_speed", "params")
+
     def __init__(self, params: OnboardTrackParams) -> None:
         self.params = params
         self._kf = params.curvature_filter()
         self._cf = params.cant_filter()
+        self._min_speed = params.min_speed_m_s
         self._k_state: list[float] | None = None
         self._c_state: list[float] | None = None
         self._held_kappa = 0.0  # last raw yaw rate / speed above the minimum speed
@@ -101,28 +104,29 @@ class OnboardTrackStream:
         self, yaw_rate: float, speed_m_s: float, lateral_specific_force: float
     ) -> tuple[float, float]:
         """(curvature, cant angle) for this sample."""
-        ok = (
-            math.isfinite(yaw_rate)
-            and math.isfinite(speed_m_s)
-            and speed_m_s >= self.params.min_speed_m_s
-        )
-        if ok:
+        isfinite = math.isfinite
+        v_ok = isfinite(speed_m_s)
+        if v_ok and isfinite(yaw_rate) and speed_m_s >= self._min_speed:
             self._held_kappa = yaw_rate / speed_m_s
-        if self._k_state is None:
-            self._k_state = self._kf.initial_state_scalar(0, self._held_kappa)
-        kappa = self._kf.step_scalar(0, self._held_kappa, self._k_state)
-        fy = lateral_specific_force if math.isfinite(lateral_specific_force) else 0.0
-        v = speed_m_s if math.isfinite(speed_m_s) else 0.0
+        k_state = self._k_state
+        if k_state is None:
+            k_state = self._k_state = self._kf.initial_state_scalar(0, self._held_kappa)
+        kappa = self._kf.step_scalar(0, self._held_kappa, k_state)
+        fy = lateral_specific_force if isfinite(lateral_specific_force) else 0.0
+        v = speed_m_s if v_ok else 0.0
         # cant_angle_measurement on floats: arcsin(clip((f_y - V^2 kappa) / g))
         x = (fy - v**2 * kappa) / GRAVITY
         phi_m = math.asin(min(max(x, -CANT_SIN_BOUND), CANT_SIN_BOUND))
-        if self._c_state is None:
-            self._c_state = self._cf.initial_state_scalar(0, phi_m)
-        return kappa, self._cf.step_scalar(0, phi_m, self._c_state)
+        c_state = self._c_state
+        if c_state is None:
+            c_state = self._c_state = self._cf.initial_state_scalar(0, phi_m)
+        return kappa, self._cf.step_scalar(0, phi_m, c_state)
 
 
 class DistanceStream:
     """Distance travelled sample by sample, equal to ``distance_travelled(t, valid_speed(v))``."""
+
+    __slots__ = ("_last", "distance_m")
 
     def __init__(self, start_m: float = 0.0) -> None:
         self.distance_m = start_m
@@ -132,7 +136,8 @@ class DistanceStream:
         v = speed_m_s if (math.isfinite(speed_m_s) and speed_m_s >= 0.0) else 0.0
         if self._last is not None:
             t0, v0 = self._last
-            step = np.float64(0.5) * (np.float64(v) + np.float64(v0)) * (np.float64(t_s) - t0)
-            self.distance_m = float(np.float64(self.distance_m) + step)
+            # the operations of distance_travelled (np.diff, the trapezoid, np.cumsum) on
+            # Python floats: the same IEEE arithmetic as numpy scalars, without their cost
+            self.distance_m = self.distance_m + 0.5 * (v + v0) * (t_s - t0)
         self._last = (t_s, v)
         return self.distance_m

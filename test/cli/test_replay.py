@@ -49,10 +49,27 @@ def test_replay_writes_the_node_topics(
     np.testing.assert_array_equal(s.position[:, FIELD_INDEX["level"]], e.safety.level)
     alarms = topics["/wr_force_monitor/alarms"]
     assert isinstance(alarms, DiagnosticArrays)
-    ws3 = alarms.level[:, alarms.status_names.index("wr_force_monitor: ws3")]
-    levels = [int(x) for x in ws3[np.isfinite(ws3)]]
+    col = alarms.status_names.index("wr_force_monitor: ws3")
+    present = np.isfinite(alarms.level)
+    change = present.sum(axis=1) == 1  # a level change names one wheelset
+    ws3 = alarms.level[change & present[:, col], col]
+    levels = [int(x) for x in ws3]
     assert levels[0] == OK and ERROR in levels and levels[-1] == OK
     assert all(a != b for a, b in itertools.pairwise(levels))  # changes only
+    # the steady rate: every wheelset's status each alarm_period_s (1 s) of stamp time
+    periodic = present.all(axis=1)
+    assert "2 periodic status messages" in text and int(periodic.sum()) == 2
+    ticks = alarms.stamp_ns[periodic]
+    assert np.array_equal(np.diff(ticks), [1_000_000_000])
+    assert ticks[0] == w.stamp_ns[0] + 1_000_000_000
+    for t, lv in zip(ticks, alarms.level[periodic, col], strict=True):
+        last = np.searchsorted(w.stamp_ns, t, side="right") - 1  # last sample at the tick
+        assert int(lv) == int(e.safety.level[last])
+    diag = topics["/diagnostics"]  # the same statuses for the aggregator, at the same stamps
+    assert isinstance(diag, DiagnosticArrays)
+    assert np.array_equal(diag.stamp_ns, alarms.stamp_ns)
+    assert diag.status_names == alarms.status_names
+    assert np.array_equal(diag.level, alarms.level, equal_nan=True)
 
 
 def test_bad_parameter_file_exit_2(

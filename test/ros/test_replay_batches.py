@@ -97,7 +97,9 @@ def test_order_counts_and_readers(recording: Path, tmp_path: Path) -> None:
     counts: dict[str, int] = {}
     for topic, *_ in records:
         counts[topic] = counts.get(topic, 0) + 1
-    assert counts[ALARMS] == sum(summary.alarm_changes.values())
+    assert summary.periodic_alarms == 1  # 2 s of stamps, alarm_period_s 1 s
+    assert counts[ALARMS] == sum(summary.alarm_changes.values()) + summary.periodic_alarms
+    assert counts["/diagnostics"] == counts[ALARMS]  # the same statuses, for the aggregator
     for wid, n in summary.samples.items():
         for side in ("left", "right"):
             assert counts[f"/wr_force_monitor/{wid}/{side}/contact_wrench"] == n

@@ -48,6 +48,7 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"replay: {samples} samples of {len(summary.samples)} wheelsets over "
         f"{summary.duration_s:.1f} s -> {summary.output_path} "
-        f"({summary.messages_written} messages, {alarms} alarm changes){note}"
+        f"({summary.messages_written} messages, {alarms} alarm changes, "
+        f"{summary.periodic_alarms} periodic status messages){note}"
     )
     return 0

@@ -7,7 +7,13 @@ written to a new MCAP file under the node's private namespace:
 - ``/wr_force_monitor/<ws>/left|right/contact_wrench`` and ``/<ws>/safety`` for
   every sample the node would publish (all inputs present, estimate valid);
 - ``/wr_force_monitor/alarms`` on every change of a wheelset's level, STALE
-  included (a gap in the header stamps longer than ``inputs.stale_timeout_s``).
+  included (a gap in the header stamps longer than ``inputs.stale_timeout_s``),
+  and every ``node.alarm_period_s`` of stamp time with every wheelset's status,
+  as the live node's timer does;
+- ``/diagnostics`` with the same statuses at the same times (named
+  ``wr_force_monitor: <ws>`` for the aggregator). The live node adds the
+  per-input message counts and its recorder's status there; replay adds the
+  number of samples published so far.
 
 Log time and publish time of every written message are its header stamp.
 The numbers equal the live node's (tests play a file into the node over DDS
@@ -46,6 +52,7 @@ from wr_force_monitor.ros.messages import (
     safety_topic,
     stale_fields,
     status_fields,
+    status_name,
     wrench_topic,
 )
 from wr_force_monitor.ros.pipeline import limits_for
@@ -53,6 +60,8 @@ from wr_force_monitor.ros.pipeline import limits_for
 Progress = Callable[[int, int], None]  # (done, total) messages
 #: Output messages handed to BagWriter.write_serialized_batch per call (bounds the memory used).
 BATCH_MESSAGES = 200_000
+DIAGNOSTICS_TOPIC = "/diagnostics"
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 
 
 @dataclass(frozen=True)
@@ -60,10 +69,11 @@ class ReplaySummary:
     input_path: str
     output_path: str
     samples: dict[str, int]  # wheelset id -> published samples
-    alarm_changes: dict[str, int]  # wheelset id -> alarm messages written
+    alarm_changes: dict[str, int]  # wheelset id -> alarm messages written on level changes
     messages_written: int
     duration_s: float  # header-stamp span of the input samples
     truncated: bool
+    periodic_alarms: int = 0  # steady-rate alarm messages (every wheelset in each)
 
 
 @dataclass(frozen=True)
@@ -98,6 +108,45 @@ def alarm_changes(
             out.append((t, lv, i))
             current = lv
         last_t = t
+    return out
+
+
+StatusList = list[tuple[str, tuple[int, str, list[tuple[str, str]]]]]
+
+
+def periodic_statuses(
+    stamps: dict[str, npt.NDArray[np.int64]],
+    columns: dict[str, npt.NDArray[np.float64]],
+    params: MonitorParams,
+    start_ns: int,
+    end_ns: int,
+) -> list[tuple[int, StatusList]]:
+    """(stamp, every wheelset's status) each ``node.alarm_period_s`` after ``start_ns``.
+
+    A wheelset's status at a tick is that of its last published sample at or
+    before the tick, or STALE when there is none or it is older than
+    ``inputs.stale_timeout_s`` (what the live node's timer reports).
+    """
+    period_ns = round(params.node.alarm_period_s * 1e9)
+    timeout_ns = round(params.inputs.stale_timeout_s * 1e9)
+    safety = params.estimator.safety
+    ticks = np.arange(start_ns + period_ns, end_ns + 1, period_ns, dtype=np.int64)
+    at = {wid: np.searchsorted(st, ticks, side="right") - 1 for wid, st in stamps.items()}
+    out: list[tuple[int, StatusList]] = []
+    for k, t in enumerate(ticks.tolist()):
+        statuses: StatusList = []
+        for wid, st in stamps.items():
+            i = int(at[wid][k])
+            if i < 0:
+                statuses.append((wid, stale_fields(wid, None, ())))
+            elif t - int(st[i]) > timeout_ns:
+                statuses.append((wid, stale_fields(wid, (t - int(st[i])) * 1e-9, ())))
+            else:
+                vmap = dict(zip(SAFETY_FIELDS, columns[wid][i].tolist(), strict=True))
+                fields = status_fields(wid, vmap, safety, int(st[i]))
+                keys = fields[2] + [("samples_published", str(i + 1))]
+                statuses.append((wid, (fields[0], fields[1], keys)))
+        out.append((t, statuses))
     return out
 
 
@@ -137,7 +186,10 @@ def replay_recording(
 ) -> ReplaySummary:
     """Write the node's outputs for an already estimated recording."""
     blocks: list[_Block] = []
-    alarms: list[tuple[int, Any]] = []
+    alarms: list[tuple[int, Any]] = []  # (stamp, DiagnosticArray) on the alarms topic
+    diagnostics: list[tuple[int, Any]] = []  # the same statuses for /diagnostics
+    published: dict[str, npt.NDArray[np.int64]] = {}
+    published_columns: dict[str, npt.NDArray[np.float64]] = {}
     samples: dict[str, int] = {}
     changes: dict[str, int] = {}
     safety = params.estimator.safety
@@ -152,6 +204,7 @@ def replay_recording(
         columns = safety_columns(e, sig.curvature, sig.cant_angle, limits, safety, params)[ok]
         blocks += _wheelset_blocks(wid, stamps, e, ok, columns)
         samples[wid] = int(ok.sum())
+        published[wid], published_columns[wid] = stamps, columns
         levels = columns[:, FIELD_INDEX["level"]].astype(np.int64)
         ch = alarm_changes(stamps, levels, params.inputs.stale_timeout_s)
         changes[wid] = len(ch)
@@ -162,11 +215,27 @@ def replay_recording(
                 vmap = dict(zip(SAFETY_FIELDS, columns[i].tolist(), strict=True))
                 fields = status_fields(wid, vmap, safety, t)
             alarms.append((t, diagnostic_array(t, [diagnostic_status(wid, fields)])))
+            named = diagnostic_status(wid, fields, status_name(wid))
+            diagnostics.append((t, diagnostic_array(t, [named])))
         if stamps_all.size:
             lo, hi = int(stamps_all[0]), int(stamps_all[-1])
             first = lo if first is None else min(first, lo)
             last = hi if last is None else max(last, hi)
-    total = sum(len(b.stamp_ns) for b in blocks) + len(alarms)
+    periodic = (
+        periodic_statuses(published, published_columns, params, first, last)
+        if first is not None and last is not None
+        else []
+    )
+    for t, statuses in periodic:
+        alarms.append((t, diagnostic_array(t, [diagnostic_status(w, f) for w, f in statuses])))
+        named = [diagnostic_status(w, f, status_name(w)) for w, f in statuses]
+        diagnostics.append((t, diagnostic_array(t, named)))
+    # extra messages (alarms, diagnostics): (stamp, topic index, serialized) in stamp order
+    alarm_k, diag_k = len(blocks), len(blocks) + 1
+    extras = [(t, alarm_k, _serialized(m)) for t, m in alarms]
+    extras += [(t, diag_k, _serialized(m)) for t, m in diagnostics]
+    extras.sort(key=lambda x: (x[0], x[1]))
+    total = sum(len(b.stamp_ns) for b in blocks) + len(extras)
     # merge every topic by stamp (stable: wrench left, right, safety of one sample in order)
     stamps_cat = np.concatenate([b.stamp_ns for b in blocks] or [np.zeros(0, np.int64)])
     block_of = np.concatenate(
@@ -177,25 +246,25 @@ def replay_recording(
         [np.arange(len(b.stamp_ns), dtype=np.int64) for b in blocks] or [np.zeros(0, np.int64)]
     )
     order = np.argsort(stamps_cat, kind="stable")
-    alarms.sort(key=lambda a: a[0])
     qos = {b.topic: DEFAULT_QOS for b in blocks}
     qos[alarms_topic()] = ALARM_QOS
+    qos[DIAGNOSTICS_TOPIC] = DEFAULT_QOS
     merged_stamps = stamps_cat[order]
-    alarm_stamps = np.array([t for t, _ in alarms], dtype=np.int64)
+    extra_stamps = np.array([t for t, _, _ in extras], dtype=np.int64)
+    extra_topics = np.array([k for _, k, _ in extras], dtype=np.int64)
     # an alarm goes before the first sample message stamped at or after it
-    alarm_at = np.searchsorted(merged_stamps, alarm_stamps, side="left")
-    alarm_datas = [_serialized(msg) for _, msg in alarms]
-    topics = [b.topic for b in blocks] + ([alarms_topic()] if alarms else [])
-    types = [b.layout.type_name for b in blocks]
-    types += ["diagnostic_msgs/msg/DiagnosticArray"] if alarms else []
-    alarm_k = len(blocks)
+    extra_at = np.searchsorted(merged_stamps, extra_stamps, side="left")
+    extra_datas = [data for _, _, data in extras]
+    topics = [b.topic for b in blocks] + [alarms_topic(), DIAGNOSTICS_TOPIC]
+    types = [b.layout.type_name for b in blocks] + [DIAGNOSTIC_ARRAY, DIAGNOSTIC_ARRAY]
     sizes = [b.layout.size for b in blocks]
     written = 0
     with BagWriter(out_path, compression=compression, qos=qos) as w:
         for b in blocks:
             w.register_topic(b.topic, b.layout.type_name)
-        if alarms:
-            w.register_topic(alarms_topic(), types[alarm_k])
+        if extras:
+            w.register_topic(alarms_topic(), DIAGNOSTIC_ARRAY)
+            w.register_topic(DIAGNOSTICS_TOPIC, DIAGNOSTIC_ARRAY)
         step = BATCH_MESSAGES
         a = 0
         for j0 in range(0, len(order) + 1, step):
@@ -209,14 +278,14 @@ def replay_recording(
             index, stamps_step = ks.astype(np.int64), merged_stamps[j0:j1]
             a1 = a
             final = j1 == len(order)
-            while a1 < len(alarms) and (alarm_at[a1] < j1 or final):
+            while a1 < len(extras) and (extra_at[a1] < j1 or final):
                 a1 += 1
             if a1 > a:
-                at = alarm_at[a:a1] - j0
-                index = np.insert(index, at, alarm_k)
-                stamps_step = np.insert(stamps_step, at, alarm_stamps[a:a1])
+                at = extra_at[a:a1] - j0
+                index = np.insert(index, at, extra_topics[a:a1])
+                stamps_step = np.insert(stamps_step, at, extra_stamps[a:a1])
                 for offset, (pos, data) in enumerate(
-                    zip(at.tolist(), alarm_datas[a:a1], strict=True)
+                    zip(at.tolist(), extra_datas[a:a1], strict=True)
                 ):
                     datas.insert(pos + offset, data)
             a = a1
@@ -232,6 +301,7 @@ def replay_recording(
         output_path=str(out_path),
         samples=samples,
         alarm_changes=changes,
+        periodic_alarms=len(periodic),
         messages_written=written,
         duration_s=duration,
         truncated=rec.truncated,
@@ -256,4 +326,11 @@ def replay_file(
     return replay_recording(rec, estimates, params, out_path, progress=progress)
 
 
-__all__ = ["NODE_NAMESPACE", "ReplaySummary", "alarm_changes", "replay_file", "replay_recording"]
+__all__ = [
+    "NODE_NAMESPACE",
+    "ReplaySummary",
+    "alarm_changes",
+    "periodic_statuses",
+    "replay_file",
+    "replay_recording",
+]

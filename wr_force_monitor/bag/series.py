@@ -18,9 +18,9 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Callable, Iterable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
-from typing import IO, Any, Final
+from typing import IO, Any, Final, Self
 
 import numpy as np
 import numpy.typing as npt
@@ -49,6 +49,16 @@ class TopicArrays:
 
     def __len__(self) -> int:
         return int(self.log_time_ns.shape[0])
+
+    def rows(self, keep: npt.NDArray[np.bool_]) -> Self:
+        """The same topic with only the messages where ``keep`` is True."""
+        n = len(self)
+        changes: dict[str, Any] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, np.ndarray) and value.shape[:1] == (n,):
+                changes[f.name] = value[keep]
+        return replace(self, **changes)
 
 
 @dataclass(frozen=True)

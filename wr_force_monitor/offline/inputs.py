@@ -135,7 +135,22 @@ def _take(values: FloatArray, idx: npt.NDArray[np.int64]) -> FloatArray:
 T = TypeVar("T", bound=TopicArrays)
 
 
+def in_stamp_order(stamp_ns: npt.NDArray[np.int64]) -> npt.NDArray[np.bool_]:
+    """The messages the live node accepts, in receive order: each stamp newer than all before.
+
+    The node drops a message whose header stamp equals or precedes the newest
+    one already accepted on its topic (``stamp_backwards``, ``duplicate_stamp``
+    in ros/validation.py); a recording's file order is its receive order, so the
+    same rule here keeps replay equal to the node on reordered inputs.
+    """
+    keep = np.ones(stamp_ns.shape, dtype=bool)
+    if stamp_ns.size > 1:
+        keep[1:] = stamp_ns[1:] > np.maximum.accumulate(stamp_ns)[:-1]
+    return keep
+
+
 def _require(topics: dict[str, TopicArrays], name: str, kind: type[T], path: str) -> T:
+    """The topic's arrays, as the live node accepts them (see :func:`in_stamp_order`)."""
     if name not in topics:
         raise InputDataError(
             f"{path}: topic {name} is missing (needed by the parameter file's inputs)"
@@ -145,7 +160,8 @@ def _require(topics: dict[str, TopicArrays], name: str, kind: type[T], path: str
         raise InputDataError(
             f"{path}: topic {name} is {type(arr).__name__}, expected {kind.__name__}"
         )
-    return arr
+    keep = in_stamp_order(arr.stamp_ns)
+    return arr if bool(keep.all()) else arr.rows(keep)
 
 
 def onboard_track_params(params: MonitorParams) -> OnboardTrackParams:

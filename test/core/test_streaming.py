@@ -31,6 +31,8 @@ from wr_force_monitor.core.safety import (
     wheelset_limits,
 )
 from wr_force_monitor.core.surrogate import BASIS_TERMS, LinearModel
+from wr_force_monitor.core.track_estimation import OnboardTrackStream
+from wr_force_monitor.offline.inputs import onboard_track_params
 
 from .helpers import ita_params
 from .test_validity import FIELDS, _run
@@ -217,3 +219,25 @@ def test_step_scalar_equals_lfilter(which: str) -> None:
         state = f.initial_state_scalar(k, float(z[0]))
         stream = [f.step_scalar(k, float(x), state) for x in z]
         np.testing.assert_allclose(stream, batch, rtol=1e-12, atol=1e-18)
+
+
+def test_stream_squares_the_speed_as_the_batch_does() -> None:
+    # v * v (numpy's v**2) and not float pow(): identical bits, e.g. in the cant deficiency
+    p = ita_params().estimator
+    sig = _run(1500, 9)
+    speed = 6.0 + np.random.default_rng(9).uniform(-2.0, 2.0, 1500)
+    sig = replace(sig, speed_m_s=speed)
+    e = estimate_wheelset(p, "ws3", sig)
+    outs = _stream(p, sig)
+    np.testing.assert_array_equal([o.deficiency_mm for o in outs], e.deficiency_mm)
+
+
+def test_a_huge_speed_gives_numbers_not_an_exception() -> None:
+    # float pow() raised OverflowError here and would have stopped the node's callback
+    p = ita_params().estimator
+    s = StreamingEstimator(p, "ws1")
+    e = s.push(0.0, 0.1, 9.81, 0.0, 0.0, 0.0, 0.0, 1e200, 1 / 150, -0.02)
+    assert e.valid and math.isinf(e.deficiency_mm)
+    track = OnboardTrackStream(onboard_track_params(ita_params()))
+    kappa, phi = track.push(0.01, 1e200, 0.5)
+    assert math.isfinite(kappa) and math.isfinite(phi)

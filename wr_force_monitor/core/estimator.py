@@ -366,7 +366,9 @@ class _ScalarCore:
         h = s0 * math.sin(phi)
         # cant_excess_outer_m: -sign(kappa) h in a curve, |h| on tangent track
         h_outer = -h if kappa > 0.0 else (h if kappa < 0.0 else abs(h))
-        d = 1000.0 * (s0 * v**2 * ak / GRAVITY - h_outer)
+        # v * v, not v**2: numpy squares by multiplying, while float.__pow__ calls pow(),
+        # which can differ in the last bit and raises OverflowError for a huge speed
+        d = 1000.0 * (s0 * (v * v) * ak / GRAVITY - h_outer)
         sgn = -1.0 if right_outer else 1.0
         H_out = sgn * H
         Q_out, Q_in = (Q_R, Q_L) if right_outer else (Q_L, Q_R)

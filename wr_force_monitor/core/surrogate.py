@@ -33,15 +33,17 @@ def _ones(v: FloatArray, r: FloatArray, d: FloatArray) -> FloatArray:
     return v * 0.0 + 1.0  # works on floats and arrays alike
 
 
-#: Basis terms by name: f(V [km/h], R [m], d [mm]).
+#: Basis terms by name: f(V [km/h], R [m], d [mm]). Squares are written ``v * v``: the
+#: same bits as numpy's ``v**2`` on arrays, and on floats no pow() (last-bit differences,
+#: OverflowError on a huge value).
 BASIS_TERMS: Mapping[str, BasisFunction] = {
     "1": _ones,
     "V": lambda v, r, d: v,
-    "V2": lambda v, r, d: v**2,
+    "V2": lambda v, r, d: v * v,
     "R": lambda v, r, d: r,
     "inv_R": lambda v, r, d: 1.0 / r,
     "V_over_R": lambda v, r, d: v / r,
-    "V2_over_R": lambda v, r, d: v**2 / r,
+    "V2_over_R": lambda v, r, d: (v * v) / r,
     "d": lambda v, r, d: d,
     "V_d": lambda v, r, d: v * d,
     "d_over_R": lambda v, r, d: d / r,

@@ -115,7 +115,7 @@ class OnboardTrackStream:
         fy = lateral_specific_force if isfinite(lateral_specific_force) else 0.0
         v = speed_m_s if v_ok else 0.0
         # cant_angle_measurement on floats: arcsin(clip((f_y - V^2 kappa) / g))
-        x = (fy - v**2 * kappa) / GRAVITY
+        x = (fy - (v * v) * kappa) / GRAVITY  # v * v: see _ScalarCore.evaluate (estimator)
         phi_m = math.asin(min(max(x, -CANT_SIN_BOUND), CANT_SIN_BOUND))
         c_state = self._c_state
         if c_state is None:

@@ -510,6 +510,7 @@ class _FiveSlidingMeans:
 
 #: Columns of :data:`CRITERIA` judged by a ratio with a WARN and an ERROR latch.
 _RATIO_CRITERIA = (0, 1, 4, 5, 6)
+_ALL_OK = (OK,) * len(CRITERIA)
 
 
 class SafetyStream:
@@ -532,6 +533,8 @@ class SafetyStream:
         "_prudhomme",
         "_q0_L",
         "_q0_R",
+        "_quiet",
+        "_quiet_threshold",
         "_small_radius_curvature",
         "_unloading_limit",
         "_use_nadal",
@@ -554,6 +557,7 @@ class SafetyStream:
         self._err = [False] * len(CRITERIA)
         self._climb_start_L: float | None = None
         self._climb_start_R: float | None = None
+        self._quiet = True  # no latch is on
 
     def set_limits(self, limits: WheelsetLimits, params: SafetyParams) -> None:
         """New limits at run time: latches and windows carry on.
@@ -573,6 +577,8 @@ class SafetyStream:
         self._unloading_limit = params.unloading_limit
         self._warn_fraction = params.warn_fraction
         self._warn_reset = params.warn_fraction - params.hysteresis_fraction
+        # below the WARN and the ERROR set thresholds of the ratio criteria
+        self._quiet_threshold = min(params.warn_fraction, 1.0)
         self._err_reset = 1.0 - params.hysteresis_fraction
         self._use_nadal = params.use_nadal_for_flange_climb
         self._climb_limit_s = params.flange_climb_duration_s - DURATION_EPS_S
@@ -642,7 +648,60 @@ class SafetyStream:
         else:
             self._climb_start_R = None
             climb_r = 0.0
-        # latches of hysteresis_state: set wins over reset, a NaN ratio holds the level
+        # Quiet sample (by far the most common): no latch is on and no ratio reaches a
+        # set threshold (NaN compares False, and an infinite ratio goes the general way),
+        # so every latch stays off and every level is OK without stepping the latches.
+        thr = self._quiet_threshold
+        if (
+            self._quiet
+            and not lifted
+            and not (r0 >= thr or r1 >= thr or r2 >= 1.0 or r3 >= 1.0)
+            and not (ratios[4] >= thr or ratios[5] >= thr or ratios[6] >= thr)
+            and not (
+                self._use_nadal
+                and (climb_l >= self._climb_limit_s or climb_r >= self._climb_limit_s)
+            )
+        ):
+            levels: tuple[int, ...] = _ALL_OK
+        else:
+            levels = self._step_latches(ratios, climb_l, climb_r, lifted)
+        # worst: highest level, then highest clipped finite ratio; the first on ties
+        # (the same keys as _result(), compared exactly as np.argmax does)
+        level, worst, best = OK, 0, -math.inf
+        for j in range(8):
+            r, lv = ratios[j], levels[j]
+            key = lv * 1000.0 + (
+                (-1e2 if r < -1e2 else (1e2 if r > 1e2 else r)) if isfinite(r) else -1e3
+            )
+            if key > best:
+                best, worst = key, j
+            if lv > level:
+                level = lv
+        return SafetySample(
+            yq_l,
+            yq_r,
+            m_yq_l,
+            m_yq_r,
+            yq_lim,
+            un_l,
+            un_r,
+            m_un_l,
+            m_un_r,
+            m_h,
+            climb_l,
+            climb_r,
+            ratios,
+            levels,
+            level,
+            worst,
+        )
+
+    def _step_latches(
+        self, ratios: tuple[float, ...], climb_l: float, climb_r: float, lifted: bool
+    ) -> tuple[int, ...]:
+        """Levels of one sample by the latches of hysteresis_state (set wins over reset,
+        a NaN ratio holds the level)."""
+        isfinite = math.isfinite
         warn, err = self._warn, self._err
         wf, warn_reset, err_reset = self._warn_fraction, self._warn_reset, self._err_reset
         levels = [OK] * 8
@@ -677,33 +736,5 @@ class SafetyStream:
             levels[j] = ERROR if e else (WARN if warn[j] else OK)
         if lifted:
             levels[7] = ERROR
-        # worst: highest level, then highest clipped finite ratio; the first on ties
-        # (the same keys as _result(), compared exactly as np.argmax does)
-        level, worst, best = OK, 0, -math.inf
-        for j in range(8):
-            r, lv = ratios[j], levels[j]
-            key = lv * 1000.0 + (
-                (-1e2 if r < -1e2 else (1e2 if r > 1e2 else r)) if isfinite(r) else -1e3
-            )
-            if key > best:
-                best, worst = key, j
-            if lv > level:
-                level = lv
-        return SafetySample(
-            yq_l,
-            yq_r,
-            m_yq_l,
-            m_yq_r,
-            yq_lim,
-            un_l,
-            un_r,
-            m_un_l,
-            m_un_r,
-            m_h,
-            climb_l,
-            climb_r,
-            ratios,
-            tuple(levels),
-            level,
-            worst,
-        )
+        self._quiet = True not in warn and True not in err
+        return tuple(levels)

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -55,6 +55,19 @@ class FixedLayout:
     stamp_offset: int
     values_offset: int
     value_count: int
+    #: The whole message as one struct (template bytes, stamp, template bytes, values,
+    #: template bytes) so that :meth:`encode_one` is a single C call.
+    _one: struct.Struct = field(init=False, repr=False, compare=False)
+    _parts: tuple[bytes, bytes, bytes] = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        s, v, end = self.stamp_offset, self.values_offset, self.values_offset + 8 * self.value_count
+        if not (s >= 0 and s + 8 <= v and end <= len(self.template)):
+            raise ValueError(f"{self.type_name}: stamp/values offsets outside the template")
+        head, mid, tail = self.template[:s], self.template[s + 8 : v], self.template[end:]
+        fmt = f"<{len(head)}s i I {len(mid)}s {self.value_count}d {len(tail)}s"
+        object.__setattr__(self, "_one", struct.Struct(fmt))
+        object.__setattr__(self, "_parts", (head, mid, tail))
 
     @property
     def size(self) -> int:
@@ -77,14 +90,11 @@ class FixedLayout:
 
     def encode_one(self, stamp_ns: int, values: Sequence[float]) -> bytes:
         """One message (the live node's path; equal bytes to :meth:`encode`)."""
-        buf = bytearray(self.template)
-        struct.pack_into("<iI", buf, self.stamp_offset, *divmod(stamp_ns, 1_000_000_000))
-        struct.pack_into(self._values_format, buf, self.values_offset, *values)
-        return bytes(buf)
-
-    @property
-    def _values_format(self) -> str:
-        return f"<{self.value_count}d"
+        # Hot path (three messages per live sample): one precompiled Struct.pack, no
+        # template copy or format string per call.
+        head, mid, tail = self._parts
+        sec, nsec = divmod(stamp_ns, 1_000_000_000)
+        return self._one.pack(head, sec, nsec, mid, *values, tail)
 
     def split(self, data: bytes) -> list[bytes]:
         size = self.size

@@ -12,6 +12,14 @@ speed sample within ``stamp_tolerance_s``. A reference sample is released
 Releases are in stamp order, so the stateful estimator sees the same sequence
 of samples as the batch estimator sees rows of a recording: a sample lost on
 the way becomes the same invalid (NaN) row in both.
+
+Speed: every input message may release samples, so completeness is kept per
+pending sample as a bit set of the inputs found within the tolerance, updated
+from the one sample each message adds (whether an input has a sample within
+the tolerance can only change when one is added). The full match (nearest
+sample of each input) is made once, for the samples released. The records are
+NamedTuples: they are built several times per sample, and a frozen dataclass
+costs about five times as much to build.
 """
 
 from __future__ import annotations
@@ -21,7 +29,7 @@ import math
 from collections import deque
 from dataclasses import dataclass, field
 from enum import IntEnum
-from typing import Generic, TypeVar
+from typing import Generic, NamedTuple, TypeVar
 
 NAN = math.nan
 Vec3 = tuple[float, float, float]
@@ -43,28 +51,24 @@ class Input(IntEnum):
 INPUT_LABELS = ("left_imu", "right_imu", "bogie_imu", "speed", "deflection")
 
 
-@dataclass(frozen=True, slots=True)
-class ImuSample:
+class ImuSample(NamedTuple):
     stamp_ns: int
     specific_force: Vec3  # linear_acceleration (x fwd, y left, z up) [m/s^2]
     yaw_rate: float  # angular_velocity.z [rad/s]
 
 
-@dataclass(frozen=True, slots=True)
-class SpeedSample:
+class SpeedSample(NamedTuple):
     stamp_ns: int
     speed_m_s: float
 
 
-@dataclass(frozen=True, slots=True)
-class DeflectionSample:
+class DeflectionSample(NamedTuple):
     stamp_ns: int
     position: Vec4  # left_vertical, right_vertical, left_lateral, right_lateral [m]
     velocity: Vec4  # same order [m/s]; NaN where the message carries none
 
 
-@dataclass(frozen=True, slots=True)
-class MatchedSample:
+class MatchedSample(NamedTuple):
     """One row of a wheelset's inputs; NaN where an input did not arrive."""
 
     stamp_ns: int
@@ -89,12 +93,20 @@ class StampBuffer(Generic[S]):
     stamps: list[int] = field(default_factory=list)
     samples: list[S] = field(default_factory=list)
 
-    def add(self, sample: S) -> None:
+    def add(self, sample: S) -> bool:
+        """Append a sample (stamps increase); True if the oldest ``capacity`` were dropped."""
         self.stamps.append(sample.stamp_ns)
         self.samples.append(sample)
         if len(self.stamps) > 2 * self.capacity:
             del self.stamps[: self.capacity]
             del self.samples[: self.capacity]
+            return True
+        return False
+
+    def has_within(self, stamp_ns: int, tolerance_ns: int) -> bool:
+        """Whether a sample lies within the tolerance (:meth:`nearest` would find one)."""
+        pos = bisect.bisect_left(self.stamps, stamp_ns - tolerance_ns)
+        return pos < len(self.stamps) and self.stamps[pos] <= stamp_ns + tolerance_ns
 
     def nearest(self, stamp_ns: int, tolerance_ns: int) -> S | None:
         """The sample nearest to ``stamp_ns`` within the tolerance (earlier one on a tie)."""
@@ -115,10 +127,11 @@ class StampBuffer(Generic[S]):
             del self.samples[:k]
 
 
-@dataclass
+@dataclass(slots=True)
 class _Pending:
     sample: DeflectionSample
     received_ns: int
+    found: int  # bit (1 << Input) set: that input has a sample within the tolerance
 
 
 class WheelsetMatcher:
@@ -133,23 +146,26 @@ class WheelsetMatcher:
         self.bogie: StampBuffer[ImuSample] = StampBuffer()
         self.speed: StampBuffer[SpeedSample] = StampBuffer()
         self._pending: deque[_Pending] = deque()
+        required = (Input.LEFT_IMU, Input.RIGHT_IMU, Input.SPEED)
+        self._required = sum(1 << i for i in required) | (1 << Input.BOGIE_IMU if need_bogie else 0)
 
     # -- inputs ------------------------------------------------------------
     def add_imu(self, which: Input, sample: ImuSample, received_ns: int) -> list[MatchedSample]:
         if which is Input.LEFT_IMU:
-            self.left.add(sample)
+            trimmed = self.left.add(sample)
         elif which is Input.RIGHT_IMU:
-            self.right.add(sample)
+            trimmed = self.right.add(sample)
         else:
-            self.bogie.add(sample)
-        return self._release(received_ns) if self._pending else []
+            which = Input.BOGIE_IMU
+            trimmed = self.bogie.add(sample)
+        return self._arrived(which, sample.stamp_ns, trimmed, received_ns)
 
     def add_speed(self, sample: SpeedSample, received_ns: int) -> list[MatchedSample]:
-        self.speed.add(sample)
-        return self._release(received_ns) if self._pending else []
+        trimmed = self.speed.add(sample)
+        return self._arrived(Input.SPEED, sample.stamp_ns, trimmed, received_ns)
 
     def add_deflection(self, sample: DeflectionSample, received_ns: int) -> list[MatchedSample]:
-        self._pending.append(_Pending(sample, received_ns))
+        self._pending.append(_Pending(sample, received_ns, self._found(sample.stamp_ns)))
         return self._release(received_ns)
 
     def poll(self, now_ns: int) -> list[MatchedSample]:
@@ -161,6 +177,36 @@ class WheelsetMatcher:
         return len(self._pending)
 
     # -- matching ------------------------------------------------------------
+    def _found(self, t: int) -> int:
+        tol = self.tolerance_ns
+        bits = 0
+        for slot, buf in (
+            (Input.LEFT_IMU, self.left),
+            (Input.RIGHT_IMU, self.right),
+            (Input.BOGIE_IMU, self.bogie),
+            (Input.SPEED, self.speed),
+        ):
+            if buf.has_within(t, tol):
+                bits |= 1 << slot
+        return bits
+
+    def _arrived(
+        self, slot: Input, stamp_ns: int, trimmed: bool, received_ns: int
+    ) -> list[MatchedSample]:
+        """One sample added to ``slot``'s buffer: update the pending samples' found bits."""
+        if not self._pending:
+            return []
+        if trimmed:  # the buffer dropped its oldest samples: recount from the buffers
+            for p in self._pending:
+                p.found = self._found(p.sample.stamp_ns)
+        else:
+            # Hot path: only the new sample can make this input found for a pending sample.
+            bit, tol = 1 << slot, self.tolerance_ns
+            for p in self._pending:
+                if not p.found & bit and abs(p.sample.stamp_ns - stamp_ns) <= tol:
+                    p.found |= bit
+        return self._release(received_ns)
+
     def _match(self, ref: DeflectionSample) -> MatchedSample:
         t, tol = ref.stamp_ns, self.tolerance_ns
         left = self.left.nearest(t, tol)
@@ -186,23 +232,25 @@ class WheelsetMatcher:
         )
 
     def _release(self, now_ns: int) -> list[MatchedSample]:
-        out: list[MatchedSample] = []
-        if not self._pending:
-            return out
-        matched = [self._match(p.sample) for p in self._pending]
-        last_complete = max((i for i, m in enumerate(matched) if m.complete), default=-1)
+        pending = self._pending
+        if not pending:
+            return []
+        required = self._required
+        last_complete = -1
+        for i, p in enumerate(pending):
+            if (p.found & required) == required:
+                last_complete = i
         n_release = 0
-        for i, (p, m) in enumerate(zip(self._pending, matched, strict=True)):
-            waited = now_ns - p.received_ns
-            if m.complete or i < last_complete or waited > self.give_up_after_ns:
+        for i, p in enumerate(pending):
+            # everything up to the last complete sample goes, then whatever waited too long
+            if i <= last_complete or now_ns - p.received_ns > self.give_up_after_ns:
                 n_release = i + 1
             else:
                 break
-        for _ in range(n_release):
-            self._pending.popleft()
-        out = matched[:n_release]
-        if out:
-            horizon = out[-1].stamp_ns - self.tolerance_ns
-            for buf in (self.left, self.right, self.bogie, self.speed):
-                buf.drop_before(horizon)
+        if not n_release:
+            return []
+        out = [self._match(pending.popleft().sample) for _ in range(n_release)]
+        horizon = out[-1].stamp_ns - self.tolerance_ns
+        for buf in (self.left, self.right, self.bogie, self.speed):
+            buf.drop_before(horizon)
         return out

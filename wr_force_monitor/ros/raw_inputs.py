@@ -6,6 +6,10 @@ readers take the CDR bytes a raw subscription delivers (XCDR1 little endian,
 what rmw writes) and return plain values, or None for anything unexpected
 (big endian, truncated, odd layout), in which case the caller deserializes
 with rclpy. Tests compare them with rclpy on many messages.
+
+:class:`JointStateReader` is the deflection topic's reader for the live node: a
+topic's frame_id and joint names repeat in every message, so their bytes are
+compared with the last message's (one C call) instead of decoded each time.
 """
 
 from __future__ import annotations
@@ -14,8 +18,11 @@ import struct
 from typing import Final
 
 _HEAD: Final = struct.Struct("<iII")  # stamp sec, nanosec, frame_id length
+_STAMP: Final = struct.Struct("<iI")
 _U32: Final = struct.Struct("<I")
-_D3: Final = struct.Struct("<3d")
+_FLOAT64S: dict[int, struct.Struct] = {}  # "<{n}d" by n, compiled once
+#: angular_velocity.z, its covariance (skipped), linear_acceleration x, y, z: one read
+_YAW_ACCEL: Final = struct.Struct("<d72x3d")
 _D1: Final = struct.Struct("<d")
 _LITTLE_ENDIAN_CDR: Final = (b"\x00\x01", b"\x00\x03")  # CDR_LE, PL_CDR_LE
 BODY: Final = 4  # encapsulation header
@@ -52,8 +59,7 @@ def imu_values(data: bytes) -> tuple[int, float, float, float, float] | None:
     end = BODY + p + 8 * (4 + 9 + 3 + 9 + 3 + 9)
     if end > len(data):  # a serializer may leave slack after the last field
         return None
-    (yaw,) = _D1.unpack_from(data, BODY + p + 8 * (4 + 9 + 2))
-    ax, ay, az = _D3.unpack_from(data, BODY + p + 8 * (4 + 9 + 3 + 9))
+    yaw, ax, ay, az = _YAW_ACCEL.unpack_from(data, BODY + p + 8 * (4 + 9 + 2))
     return stamp, ax, ay, az, yaw
 
 
@@ -70,28 +76,29 @@ def twist_speed(data: bytes) -> tuple[int, float] | None:
     return stamp, v
 
 
-def _doubles(data: bytes, pos: int) -> tuple[list[float], int] | None:
+def _float64s(count: int) -> struct.Struct:
+    got = _FLOAT64S.get(count)
+    if got is None:
+        got = _FLOAT64S[count] = struct.Struct(f"<{count}d")
+    return got
+
+
+def _doubles(data: bytes, pos: int) -> tuple[tuple[float, ...], int] | None:
     pos = _align(pos, 4)
     if BODY + pos + 4 > len(data):
         return None
     (count,) = _U32.unpack_from(data, BODY + pos)
     pos += 4
     if count == 0:
-        return [], pos
+        return (), pos
     pos = _align(pos, 8)
     if BODY + pos + 8 * count > len(data):
         return None
-    return list(struct.unpack_from(f"<{count}d", data, BODY + pos)), pos + 8 * count
+    return _float64s(count).unpack_from(data, BODY + pos), pos + 8 * count
 
 
-def joint_state_values(
-    data: bytes,
-) -> tuple[int, list[str], list[float], list[float]] | None:
-    """(stamp_ns, names, positions, velocities) of a sensor_msgs/JointState."""
-    h = _header(data)
-    if h is None:
-        return None
-    stamp, pos = h
+def _names(data: bytes, pos: int) -> tuple[list[str], int] | None:
+    """The name list at body offset ``pos`` and the body offset after it."""
     pos = _align(pos, 4)
     if BODY + pos + 4 > len(data):
         return None
@@ -113,6 +120,11 @@ def joint_state_values(
         except UnicodeDecodeError:
             return None
         pos += 4 + n
+    return names, pos
+
+
+def _joint_values(data: bytes, pos: int) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+    """Positions and velocities from body offset ``pos`` (after the names; efforts checked)."""
     parts = []
     for _ in range(3):  # position, velocity, effort
         got = _doubles(data, pos)
@@ -122,4 +134,70 @@ def joint_state_values(
         parts.append(values)
     if BODY + pos > len(data):
         return None
-    return stamp, names, parts[0], parts[1]
+    return parts[0], parts[1]
+
+
+def joint_state_values(
+    data: bytes,
+) -> tuple[int, list[str], list[float], list[float]] | None:
+    """(stamp_ns, names, positions, velocities) of a sensor_msgs/JointState."""
+    h = _header(data)
+    if h is None:
+        return None
+    stamp, pos = h
+    got = _names(data, pos)
+    if got is None:
+        return None
+    names, pos = got
+    values = _joint_values(data, pos)
+    if values is None:
+        return None
+    return stamp, names, list(values[0]), list(values[1])
+
+
+class JointStateReader:
+    """:func:`joint_state_values` for one topic, its frame_id and names read once.
+
+    The bytes from the frame_id's length to the end of the name list are kept from
+    the last fully parsed message; a message that starts with the same bytes after
+    its stamp has the same frame_id and names, so only the stamp and the values are
+    read (the check is one ``bytes.startswith``). Names come back as the same tuple
+    object each time, so callers can cache what they derive from them.
+    """
+
+    def __init__(self) -> None:
+        self._layout = b""  # frame_id length .. end of the names, of the last message
+        self._names: tuple[str, ...] = ()
+        self._after_names = 0  # body offset after the names
+
+    def read(
+        self, data: bytes
+    ) -> tuple[int, tuple[str, ...], tuple[float, ...], tuple[float, ...]] | None:
+        """(stamp_ns, names, positions, velocities), or None as :func:`joint_state_values`."""
+        # Hot path (every deflection message): the names' bytes compared, not decoded.
+        if (
+            self._layout
+            and data.startswith(self._layout, BODY + 8)
+            and data[:2] in _LITTLE_ENDIAN_CDR
+        ):
+            sec, nsec = _STAMP.unpack_from(data, BODY)
+            if nsec >= 1_000_000_000:
+                return None
+            values = _joint_values(data, self._after_names)
+            if values is None:
+                return None
+            return sec * 1_000_000_000 + nsec, self._names, values[0], values[1]
+        h = _header(data)
+        if h is None:
+            return None
+        stamp, pos = h
+        got = _names(data, pos)
+        if got is None:
+            return None
+        names, after = got
+        values = _joint_values(data, after)
+        if values is None:
+            return None
+        self._layout = data[BODY + 8 : BODY + after]
+        self._names, self._after_names = tuple(names), after
+        return stamp, self._names, values[0], values[1]

@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import lru_cache
 from typing import Any
 
 from wr_force_monitor.offline.inputs import DEFLECTION_NAMES
@@ -54,8 +56,18 @@ class TopicCheck:
         return True
 
 
-def _finite(values: tuple[float, ...]) -> bool:
-    return all(math.isfinite(v) for v in values)
+@lru_cache(maxsize=64)
+def joint_index(names: tuple[str, ...]) -> tuple[int, int, int, int] | None:
+    """Where the four deflection joints are in ``names`` (None if one is missing).
+
+    Cached: a topic's name list repeats in every message (and the raw reader hands
+    over the same tuple each time).
+    """
+    try:
+        a, b, c, d = (names.index(n) for n in DEFLECTION_NAMES)
+    except ValueError:
+        return None
+    return a, b, c, d
 
 
 def imu_from_values(
@@ -107,11 +119,14 @@ def speed_sample(msg: Any, check: TopicCheck) -> SpeedSample | None:
 
 
 def deflection_from_values(
-    t: int, names: list[str], pos: list[float], vel: list[float], check: TopicCheck
+    t: int,
+    names: Sequence[str],
+    pos: Sequence[float],
+    vel: Sequence[float],
+    check: TopicCheck,
 ) -> DeflectionSample | None:
-    try:
-        idx = [names.index(n) for n in DEFLECTION_NAMES]
-    except ValueError:
+    idx = joint_index(names if isinstance(names, tuple) else tuple(names))
+    if idx is None:
         check.bad["joint_names"] += 1
         return None
     if len(pos) != len(names) or (vel and len(vel) != len(names)):
@@ -119,18 +134,18 @@ def deflection_from_values(
         return None
     if not check.order_ok(t):
         return None
-    position: Vec4 = (
-        float(pos[idx[0]]),
-        float(pos[idx[1]]),
-        float(pos[idx[2]]),
-        float(pos[idx[3]]),
-    )
+    i0, i1, i2, i3 = idx
+    position: Vec4 = (float(pos[i0]), float(pos[i1]), float(pos[i2]), float(pos[i3]))
     velocity: Vec4 = (
-        (float(vel[idx[0]]), float(vel[idx[1]]), float(vel[idx[2]]), float(vel[idx[3]]))
-        if vel
-        else NAN4
+        (float(vel[i0]), float(vel[i1]), float(vel[i2]), float(vel[i3])) if vel else NAN4
     )
-    if not _finite(position):
+    isfinite = math.isfinite
+    if not (
+        isfinite(position[0])
+        and isfinite(position[1])
+        and isfinite(position[2])
+        and isfinite(position[3])
+    ):
         check.bad["non_finite"] += 1
     return DeflectionSample(t, position, velocity)
 

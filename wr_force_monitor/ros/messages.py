@@ -123,17 +123,6 @@ def curve_class(curvature: float, full_weight_radius_m: float, safety: SafetyPar
     return CURVE_LARGE_RADIUS if k >= 1.0 / full_weight_radius_m else CURVE_TANGENT
 
 
-def _canted(cant_angle: float, params: MonitorParams) -> bool:
-    s0 = params.vehicle.rail_centre_distance_m
-    return (
-        abs(s0 * math.sin(cant_angle)) * 1000.0 >= params.estimator.distribution.canted_threshold_mm
-    )
-
-
-def _quotient(y: float, q: float) -> float:
-    return y / q if q > 0.0 else math.nan
-
-
 def safety_values(
     e: SampleEstimate,
     curvature: float,
@@ -143,9 +132,15 @@ def safety_values(
     params: MonitorParams,
 ) -> tuple[float, ...]:
     """The safety vector of one sample, in the order of :data:`SAFETY_FIELDS`."""
+    # Hot path (every live sample): plain expressions, no helper calls per value.
     s = e.safety
     h_out = -e.H if e.outer_is_right else e.H
-    full_r = params.estimator.corrections.full_weight_radius_m
+    curve = curve_class(curvature, params.estimator.corrections.full_weight_radius_m, safety)
+    s0 = params.vehicle.rail_centre_distance_m
+    canted = (
+        abs(s0 * math.sin(cant_angle)) * 1000.0 >= params.estimator.distribution.canted_threshold_mm
+    )
+    q_l_unc, q_r_unc = e.Q_L_unc, e.Q_R_unc
     return (
         e.Q_L,
         e.Q_R,
@@ -170,9 +165,9 @@ def safety_values(
         s.flange_climb_s_R,
         float(s.level),
         float(s.worst),
-        float(curve_class(curvature, full_r, safety)),
+        float(curve),
         1.0 if e.outer_is_right else 0.0,
-        1.0 if _canted(cant_angle, params) else 0.0,
+        1.0 if canted else 0.0,
         curvature,
         cant_angle,
         e.radius_m,
@@ -180,13 +175,13 @@ def safety_values(
         e.speed_kmh,
         e.weight,
         e.distance_m,
-        e.Q_L_unc,
-        e.Q_R_unc,
+        q_l_unc,
+        q_r_unc,
         e.Y_L_unc,
         e.Y_R_unc,
         e.H_unc,
-        _quotient(e.Y_L_unc, e.Q_L_unc),
-        _quotient(-e.Y_R_unc, e.Q_R_unc),
+        e.Y_L_unc / q_l_unc if q_l_unc > 0.0 else math.nan,
+        -e.Y_R_unc / q_r_unc if q_r_unc > 0.0 else math.nan,
     )
 
 

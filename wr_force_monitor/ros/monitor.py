@@ -11,10 +11,11 @@ messages. Receive times are passed in (``now_ns``), never read here.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.core.safety import STALE, SafetyParams
@@ -28,7 +29,7 @@ from wr_force_monitor.ros.messages import (
     status_fields,
 )
 from wr_force_monitor.ros.pipeline import WheelsetPipeline
-from wr_force_monitor.ros.raw_inputs import imu_values, joint_state_values, twist_speed
+from wr_force_monitor.ros.raw_inputs import JointStateReader, imu_values, twist_speed
 from wr_force_monitor.ros.validation import (
     BAD_KINDS,
     TopicCheck,
@@ -41,6 +42,7 @@ from wr_force_monitor.ros.validation import (
 )
 
 StatusFields = tuple[int, str, list[tuple[str, str]]]
+RawHandler = Callable[[bytes, int], "list[SampleResult] | None"]
 
 
 class TopicKind(Enum):
@@ -59,9 +61,8 @@ class Route:
     targets: tuple[tuple[str, Input], ...]  # (wheelset id, slot)
 
 
-@dataclass(frozen=True)
-class SampleResult:
-    """One published sample of one wheelset."""
+class SampleResult(NamedTuple):
+    """One published sample of one wheelset (a NamedTuple: built for every sample)."""
 
     wheelset_id: str
     stamp_ns: int
@@ -85,6 +86,7 @@ class StatusChange:
 
 @dataclass
 class _WheelsetState:
+    wheelset_id: str
     matcher: WheelsetMatcher
     pipeline: WheelsetPipeline
     topics: dict[Input, str]
@@ -104,6 +106,7 @@ class MonitorCore:
     checks: dict[str, TopicCheck] = field(init=False)
     wheelsets: dict[str, _WheelsetState] = field(init=False)
     _last_receive: dict[str, int] = field(init=False, default_factory=dict)
+    _raw: dict[str, RawHandler] = field(init=False)
 
     def __post_init__(self) -> None:
         p = self.params
@@ -130,6 +133,7 @@ class MonitorCore:
                 targets.setdefault(topic, []).append((ws.id, slot))
                 kinds[topic] = kind
             self.wheelsets[ws.id] = _WheelsetState(
+                wheelset_id=ws.id,
                 matcher=WheelsetMatcher(
                     ip.stamp_tolerance_s, ip.stale_timeout_s, need_bogie=track_file is None
                 ),
@@ -138,6 +142,7 @@ class MonitorCore:
             )
         self.routes = {t: Route(t, kinds[t], tuple(v)) for t, v in targets.items()}
         self.checks = {t: TopicCheck(t) for t in self.routes}
+        self._raw = {t: self._raw_handler(r) for t, r in self.routes.items()}
 
     # -- inputs --------------------------------------------------------------
     def on_message(self, topic: str, msg: Any, now_ns: int) -> list[SampleResult]:
@@ -152,65 +157,107 @@ class MonitorCore:
                 return out
             for wid, _ in route.targets:
                 st = self.wheelsets[wid]
-                out += self._run(wid, st.matcher.add_deflection(d, now_ns), now_ns)
+                out += self._run(st, st.matcher.add_deflection(d, now_ns), now_ns)
         elif route.kind is TopicKind.SPEED:
             sp = speed_sample(msg, check)
             if sp is None:
                 return out
             for wid, _ in route.targets:
-                out += self._run(wid, self.wheelsets[wid].matcher.add_speed(sp, now_ns), now_ns)
+                st = self.wheelsets[wid]
+                out += self._run(st, st.matcher.add_speed(sp, now_ns), now_ns)
         else:
             bogie = route.kind is TopicKind.BOGIE_IMU
             imu = imu_sample(msg, check, use_force=not bogie, use_yaw=bogie)
             if imu is None:
                 return out
             for wid, slot in route.targets:
-                matched = self.wheelsets[wid].matcher.add_imu(slot, imu, now_ns)
-                out += self._run(wid, matched, now_ns)
+                st = self.wheelsets[wid]
+                out += self._run(st, st.matcher.add_imu(slot, imu, now_ns), now_ns)
         return out
 
     def on_raw(self, topic: str, data: bytes, now_ns: int) -> list[SampleResult] | None:
         """Like :meth:`on_message` on the serialized message; None if it needs rclpy."""
-        route = self.routes[topic]
-        check = self.checks[topic]
-        out: list[SampleResult] = []
+        return self._raw[topic](data, now_ns)
+
+    def _raw_handler(self, route: Route) -> RawHandler:
+        """:meth:`on_raw` of one topic.
+
+        Hot path (every input message): the reader, the check and the target
+        wheelsets' matcher methods are resolved here once, and a wheelset is only
+        run when its matcher released samples.
+        """
+        topic, check, last_receive, run = (
+            route.topic,
+            self.checks[route.topic],
+            self._last_receive,
+            self._run,
+        )
+        states = [self.wheelsets[wid] for wid, _ in route.targets]
+
         if route.kind is TopicKind.DEFLECTION:
-            js = joint_state_values(data)
-            if js is None:
-                return None
-            self._last_receive[topic] = now_ns
-            d = deflection_from_values(js[0], js[1], js[2], js[3], check)
-            if d is None:
+            read = JointStateReader().read
+            adds_d = [(st, st.matcher.add_deflection) for st in states]
+
+            def on_deflection(data: bytes, now_ns: int) -> list[SampleResult] | None:
+                js = read(data)
+                if js is None:
+                    return None
+                last_receive[topic] = now_ns
+                d = deflection_from_values(js[0], js[1], js[2], js[3], check)
+                out: list[SampleResult] = []
+                if d is not None:
+                    for st, add in adds_d:
+                        matched = add(d, now_ns)
+                        if matched:
+                            out += run(st, matched, now_ns)
                 return out
-            for wid, _ in route.targets:
-                out += self._run(wid, self.wheelsets[wid].matcher.add_deflection(d, now_ns), now_ns)
-        elif route.kind is TopicKind.SPEED:
-            tw = twist_speed(data)
-            if tw is None:
-                return None
-            self._last_receive[topic] = now_ns
-            sp = speed_from_values(tw[0], tw[1], check)
-            if sp is None:
+
+            return on_deflection
+        if route.kind is TopicKind.SPEED:
+            adds_s = [(st, st.matcher.add_speed) for st in states]
+
+            def on_speed(data: bytes, now_ns: int) -> list[SampleResult] | None:
+                tw = twist_speed(data)
+                if tw is None:
+                    return None
+                last_receive[topic] = now_ns
+                sp = speed_from_values(tw[0], tw[1], check)
+                out: list[SampleResult] = []
+                if sp is not None:
+                    for st, add in adds_s:
+                        matched = add(sp, now_ns)
+                        if matched:
+                            out += run(st, matched, now_ns)
                 return out
-            for wid, _ in route.targets:
-                out += self._run(wid, self.wheelsets[wid].matcher.add_speed(sp, now_ns), now_ns)
-        else:
+
+            return on_speed
+        bogie = route.kind is TopicKind.BOGIE_IMU
+        adds_i = [
+            (st, slot, st.matcher.add_imu)
+            for st, (_, slot) in zip(states, route.targets, strict=True)
+        ]
+
+        def on_imu(data: bytes, now_ns: int) -> list[SampleResult] | None:
             iv = imu_values(data)
             if iv is None:
                 return None
-            self._last_receive[topic] = now_ns
-            bogie = route.kind is TopicKind.BOGIE_IMU
-            imu = imu_from_values(*iv, check, use_force=not bogie, use_yaw=bogie)
-            if imu is None:
-                return out
-            for wid, slot in route.targets:
-                out += self._run(
-                    wid, self.wheelsets[wid].matcher.add_imu(slot, imu, now_ns), now_ns
-                )
-        return out
+            last_receive[topic] = now_ns
+            t, fx, fy, fz, yaw = iv
+            imu = imu_from_values(t, fx, fy, fz, yaw, check, use_force=not bogie, use_yaw=bogie)
+            out: list[SampleResult] = []
+            if imu is not None:
+                for st, slot, add in adds_i:
+                    matched = add(slot, imu, now_ns)
+                    if matched:
+                        out += run(st, matched, now_ns)
+            return out
 
-    def _run(self, wid: str, matched: list[MatchedSample], now_ns: int) -> list[SampleResult]:
-        st = self.wheelsets[wid]
+        return on_imu
+
+    def _run(
+        self, st: _WheelsetState, matched: list[MatchedSample], now_ns: int
+    ) -> list[SampleResult]:
+        wid = st.wheelset_id
         out: list[SampleResult] = []
         for m in matched:
             if not m.complete:
@@ -239,7 +286,7 @@ class MonitorCore:
         samples: list[SampleResult] = []
         changes: list[StatusChange] = []
         for wid, st in self.wheelsets.items():
-            samples += self._run(wid, st.matcher.poll(now_ns), now_ns)
+            samples += self._run(st, st.matcher.poll(now_ns), now_ns)
             if st.pipeline.is_stale(now_ns, self.started_ns) and st.level != STALE:
                 status = self._stale_status(wid, now_ns)
                 st.level = STALE

@@ -17,8 +17,8 @@ Staleness is judged here too, on receive times passed in by the caller.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -31,9 +31,10 @@ from wr_force_monitor.offline.track_file import TrackGeometryFile
 from wr_force_monitor.ros.matching import MatchedSample
 
 
-@dataclass(frozen=True, slots=True)
-class PipelineOutput:
-    """What the node publishes for one sample (only when ``estimate.valid``)."""
+class PipelineOutput(NamedTuple):
+    """What the node publishes for one sample (only when ``estimate.valid``).
+
+    A NamedTuple: one is built per sample, cheaper than a frozen dataclass."""
 
     stamp_ns: int
     estimate: SampleEstimate

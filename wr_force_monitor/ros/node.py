@@ -10,13 +10,16 @@ can change at run time. See docs/ros-node.md.
 from __future__ import annotations
 
 import sys
-from collections.abc import Mapping, Sequence
-from functools import partial
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import rclpy
 from rcl_interfaces.msg import SetParametersResult  # type: ignore[import-untyped]
 from rclpy._rclpy_pybind11 import RCLError
+from rclpy.clock import ROSClock
+from rclpy.clock_type import ClockType
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.parameter import Parameter
@@ -27,6 +30,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
 )
 from rclpy.serialization import deserialize_message
+from rclpy.task import Future
 from rclpy.utilities import ok, try_shutdown
 
 from wr_force_monitor.bag.qos import ALARM_QOS, DEFAULT_QOS, SENSOR_DATA_QOS, OfferedQos
@@ -88,6 +92,21 @@ def _type_name(msg_type: Any) -> str:
     return f"{module}/msg/{msg_type.__name__}"
 
 
+@dataclass(frozen=True, slots=True)
+class _WheelsetOutputs:
+    """One wheelset's three sample publishers, resolved once (no lookups per publish)."""
+
+    publish_left: Callable[[bytes], None]
+    publish_right: Callable[[bytes], None]
+    publish_safety: Callable[[bytes], None]
+    left: FixedLayout
+    right: FixedLayout
+    safety: FixedLayout
+    left_topic: str
+    right_topic: str
+    safety_topic: str
+
+
 class MonitorNode(Node):
     """Wheel-rail force monitor; raises ConfigError on bad parameters at start-up."""
 
@@ -113,12 +132,12 @@ class MonitorNode(Node):
         source = f"ROS parameters of {self.get_fully_qualified_name()}"
         self.params: MonitorParams = monitor_params_from_ros(self._flat_parameters(), source)
         self._source = source
+        self._clock_ns = self._receive_clock()
         now = self._now_ns()
         self.core = MonitorCore(self.params, started_ns=now, namespace=self.get_namespace())
         self._alarm_period_ns = round(self._node_parameter("alarm_period_s") * 1e9)
         self._last_alarm_ns = now
-        self._pub_wrench: dict[tuple[str, str], tuple[Any, FixedLayout]] = {}
-        self._pub_safety: dict[str, tuple[Any, FixedLayout]] = {}
+        self._outputs: dict[str, _WheelsetOutputs] = {}
         self._qos: dict[str, OfferedQos] = {}
         self._make_publishers()
         outputs = list(self._qos)
@@ -133,12 +152,19 @@ class MonitorNode(Node):
             {"wr_force_monitor": {"node": self.get_fully_qualified_name()}},
             opener=recorder_opener,
         )
+        # The recorder's topic set is fixed at start (a write error only stops it), so a
+        # topic it does not take skips the recorder calls altogether on the hot path.
+        self._record_samples = any(
+            t in self.recorder.topics
+            for o in self._outputs.values()
+            for t in (o.left_topic, o.right_topic, o.safety_topic)
+        )
         # Inputs arrive serialized: the needed fields are read from the bytes (rclpy's
         # deserialization only for an unexpected layout) and recorded as received.
         self._subs = []
         for topic, route in self.core.routes.items():
             msg_type = _message_type(route.kind)
-            cb = partial(self._on_raw_input, topic, msg_type, _type_name(msg_type))
+            cb = self._input_callback(topic, msg_type, topic in self.recorder.topics)
             self._subs.append(
                 self.create_subscription(msg_type, topic, cb, INPUT_QOS_PROFILE, raw=True)
             )
@@ -154,7 +180,27 @@ class MonitorNode(Node):
         return self.get_logger()  # type: ignore[no-untyped-call]
 
     def _now_ns(self) -> int:
+        return self._clock_ns()
+
+    def _clock_now_ns(self) -> int:
         return int(self.get_clock().now().nanoseconds)
+
+    def _receive_clock(self) -> Callable[[], int]:
+        """What reads the node's clock for receive times.
+
+        Without ``use_sim_time`` the node's ROS clock is the system clock (CLOCK_REALTIME,
+        the base of ``time.time_ns``), and ``time.time_ns`` reads it without building an
+        rclpy ``Time`` per message (a few microseconds each). With sim time the clock is
+        read through rclpy (it follows ``/clock``). Chosen once: ``use_sim_time`` cannot
+        change at run time (:meth:`_on_set_parameters` refuses it before rclpy's time
+        source sees it).
+        """
+        clock = self.get_clock()
+        if clock.clock_type is ClockType.SYSTEM_TIME or (
+            isinstance(clock, ROSClock) and not clock.ros_time_is_active
+        ):
+            return time.time_ns
+        return self._clock_now_ns
 
     def _flat_parameters(self) -> dict[str, Any]:
         return {name: p.value for name, p in self._parameters.items()}
@@ -171,48 +217,80 @@ class MonitorNode(Node):
         from sensor_msgs.msg import JointState
 
         for wid in self.core.wheelsets:
+            wrench = {}
             for side in ("left", "right"):
-                pub = self.create_publisher(
+                wrench[side] = self.create_publisher(
                     WrenchStamped, f"~/{wid}/{side}/contact_wrench", OUTPUT_DEPTH
                 )
-                layout = wrench_stamped_layout(contact_frame(wid, side))
-                self._pub_wrench[(wid, side)] = (pub, layout)
-                self._qos[pub.topic_name] = DEFAULT_QOS
-            pub = self.create_publisher(JointState, f"~/{wid}/safety", OUTPUT_DEPTH)
-            self._pub_safety[wid] = (pub, joint_state_layout(wid, SAFETY_FIELDS))
-            self._qos[pub.topic_name] = DEFAULT_QOS
+                self._qos[wrench[side].topic_name] = DEFAULT_QOS
+            safety = self.create_publisher(JointState, f"~/{wid}/safety", OUTPUT_DEPTH)
+            self._qos[safety.topic_name] = DEFAULT_QOS
+            self._outputs[wid] = _WheelsetOutputs(
+                publish_left=wrench["left"].publish,
+                publish_right=wrench["right"].publish,
+                publish_safety=safety.publish,
+                left=wrench_stamped_layout(contact_frame(wid, "left")),
+                right=wrench_stamped_layout(contact_frame(wid, "right")),
+                safety=joint_state_layout(wid, SAFETY_FIELDS),
+                left_topic=wrench["left"].topic_name,  # a C call per read: kept as a str
+                right_topic=wrench["right"].topic_name,
+                safety_topic=safety.topic_name,
+            )
         self._pub_alarms = self.create_publisher(DiagnosticArray, "~/alarms", ALARM_QOS_PROFILE)
         self._qos[self._pub_alarms.topic_name] = ALARM_QOS
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", OUTPUT_DEPTH)
         self._qos["/diagnostics"] = DEFAULT_QOS
 
     # -- callbacks ----------------------------------------------------------------
-    def _on_raw_input(self, topic: str, msg_type: Any, type_name: str, data: bytes) -> None:
-        now = self._now_ns()
-        results = self.core.on_raw(topic, data, now)
-        if results is None:  # not the plain little-endian layout: let rclpy read it
-            msg = deserialize_message(data, msg_type)
-            stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
-            results = self.core.on_message(topic, msg, now)
-        else:
-            stamp = raw_stamp_ns(data)
-        if self.recorder.wants(topic):
-            self.recorder.record_serialized(topic, type_name, data, now, max(stamp, 0))
-        self._publish_samples(results, now)
+    def _input_callback(self, topic: str, msg_type: Any, recorded: bool) -> Callable[[bytes], None]:
+        """The raw subscription callback of one input topic.
+
+        Hot path (every input message): names are bound as closure variables and a topic
+        the recorder does not take never touches the recorder.
+        """
+        on_raw = self.core.on_raw
+        on_message = self.core.on_message
+        clock_ns = self._clock_ns
+        publish = self._publish_samples
+        recorder = self.recorder
+        type_name = _type_name(msg_type)
+
+        def on_input(data: bytes) -> None:
+            now = clock_ns()
+            results = on_raw(topic, data, now)
+            if results is None:  # not the plain little-endian layout: let rclpy read it
+                msg = deserialize_message(data, msg_type)
+                stamp = msg.header.stamp.sec * 1_000_000_000 + msg.header.stamp.nanosec
+                results = on_message(topic, msg, now)
+            elif recorded:
+                stamp = raw_stamp_ns(data)
+            if recorded:
+                recorder.record_serialized(topic, type_name, data, now, max(stamp, 0))
+            if results:
+                publish(results, now)
+
+        return on_input
 
     def _publish_samples(self, results: list[SampleResult], now: int) -> None:
         # Outputs go out serialized (the CDR layouts replay writes): no message objects.
+        # Hot path (every published sample): one dict lookup per sample, the encoders and
+        # publish methods resolved at start.
+        outputs = self._outputs
+        record = self._record_samples
         for r in results:
             wid, t = r.wheelset_id, r.stamp_ns
-            for side, Q, Y in (("left", r.Q_L, r.Y_L), ("right", r.Q_R, r.Y_R)):
-                pub, layout = self._pub_wrench[(wid, side)]
-                data = layout.encode_one(t, wrench_values(Q, Y))
-                pub.publish(data)
-                self.recorder.record_serialized(pub.topic_name, layout.type_name, data, now, t)
-            pub, layout = self._pub_safety[wid]
-            data = layout.encode_one(t, r.values)
-            pub.publish(data)
-            self.recorder.record_serialized(pub.topic_name, layout.type_name, data, now, t)
+            o = outputs[wid]
+            left = o.left.encode_one(t, wrench_values(r.Q_L, r.Y_L))
+            right = o.right.encode_one(t, wrench_values(r.Q_R, r.Y_R))
+            safety = o.safety.encode_one(t, r.values)
+            o.publish_left(left)
+            o.publish_right(right)
+            o.publish_safety(safety)
+            if record:
+                rec = self.recorder.record_serialized
+                rec(o.left_topic, o.left.type_name, left, now, t)
+                rec(o.right_topic, o.right.type_name, right, now, t)
+                rec(o.safety_topic, o.safety.type_name, safety, now, t)
             if r.status is not None:
                 self._publish_statuses(t, [(wid, r.status)], now)
 
@@ -306,8 +384,12 @@ def run(
         node = MonitorNode(parameter_overrides=params or None)
         ex = make_executor(executor)
         ex.add_node(node)
-        while ok():  # spin_once with a timeout: returns soon after SIGINT/SIGTERM's shutdown
-            ex.spin_once(timeout_sec=0.2)
+        # Spin in slices of 0.2 s (a future that never completes): back here soon after
+        # SIGINT/SIGTERM's shutdown. Not spin_once: the EventsExecutor returns from it after
+        # every callback, and the Python loop and ok() per message cost about a tenth of
+        # the node's CPU.
+        while ok():
+            ex.spin_until_future_complete(Future(), timeout_sec=0.2)  # type: ignore[no-untyped-call]
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RCLError:

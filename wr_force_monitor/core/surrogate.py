@@ -51,11 +51,10 @@ BASIS_TERMS: Mapping[str, BasisFunction] = {
 
 BASIS_UNITS = "V [km/h], R [m], d [mm]"
 
-# The same functions typed for Python floats (they are written to work on both), by index.
-_SCALAR_BASIS: tuple[Callable[[float, float, float], float], ...] = tuple(
-    cast(Callable[[float, float, float], float], f) for f in BASIS_TERMS.values()
-)
-_BASIS_INDEX = {name: i for i, name in enumerate(BASIS_TERMS)}
+# The same functions typed for Python floats (they are written to work on both).
+_SCALAR_BASIS: Mapping[str, Callable[[float, float, float], float]] = {
+    name: cast(Callable[[float, float, float], float], f) for name, f in BASIS_TERMS.items()
+}
 
 
 def check_basis(names: tuple[str, ...] | list[str]) -> list[str]:
@@ -88,7 +87,9 @@ class LinearModel:
 
     basis: tuple[str, ...]
     coefficients: tuple[float, ...]
-    _scalar_terms: tuple[tuple[int, float], ...] = field(init=False, repr=False, compare=False)
+    _scalar_terms: tuple[tuple[Callable[[float, float, float], float], float], ...] = field(
+        init=False, repr=False, compare=False
+    )
 
     def __post_init__(self) -> None:
         unknown = check_basis(self.basis)
@@ -96,15 +97,19 @@ class LinearModel:
             raise ValueError(f"unknown basis term(s) {unknown}; known: {', '.join(BASIS_TERMS)}")
         if len(self.basis) != len(self.coefficients):
             raise ValueError("basis and coefficients must have the same length")
-        # For evaluate_scalar: the non-zero terms as (index into _SCALAR_BASIS, coefficient),
-        # found once here instead of on every streamed sample. Plain ints and floats, so
-        # the model still pickles (process pools) and compares by its fields only.
+        # For evaluate_scalar: the non-zero terms as (basis function, coefficient), found
+        # once here instead of on every streamed sample (see __reduce__ for pickling).
         terms = tuple(
-            (_BASIS_INDEX[name], float(c))
+            (_SCALAR_BASIS[name], float(c))
             for name, c in zip(self.basis, self.coefficients, strict=True)
             if c != 0.0
         )
         object.__setattr__(self, "_scalar_terms", terms)
+
+    def __reduce__(self) -> tuple[type[LinearModel], tuple[tuple[str, ...], tuple[float, ...]]]:
+        # rebuilt from its fields: the cached terms hold lambdas, which do not pickle
+        # (process pools pickle the parameters)
+        return (type(self), (self.basis, self.coefficients))
 
     @classmethod
     def zero(cls, basis: tuple[str, ...] = ()) -> LinearModel:
@@ -125,8 +130,8 @@ class LinearModel:
     def evaluate_scalar(self, speed_kmh: float, radius_m: float, deficiency_mm: float) -> float:
         """The same sum on Python floats (the streaming fast path)."""
         out = 0.0
-        for index, c in self._scalar_terms:
-            out = out + c * _SCALAR_BASIS[index](speed_kmh, radius_m, deficiency_mm)
+        for term, c in self._scalar_terms:
+            out = out + c * term(speed_kmh, radius_m, deficiency_mm)
         return out
 
 

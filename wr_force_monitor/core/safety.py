@@ -662,21 +662,29 @@ class SafetyStream:
                 and (climb_l >= self._climb_limit_s or climb_r >= self._climb_limit_s)
             )
         ):
+            # all levels OK: the key of a criterion is its clipped ratio alone (0 * 1000.0
+            # + x compares as x), and no ratio here exceeds the upper clip of 100
             levels: tuple[int, ...] = _ALL_OK
+            level, worst, best = OK, 0, -math.inf
+            for j in range(8):
+                r = ratios[j]
+                key = (-1e2 if r < -1e2 else r) if isfinite(r) else -1e3
+                if key > best:
+                    best, worst = key, j
         else:
             levels = self._step_latches(ratios, climb_l, climb_r, lifted)
-        # worst: highest level, then highest clipped finite ratio; the first on ties
-        # (the same keys as _result(), compared exactly as np.argmax does)
-        level, worst, best = OK, 0, -math.inf
-        for j in range(8):
-            r, lv = ratios[j], levels[j]
-            key = lv * 1000.0 + (
-                (-1e2 if r < -1e2 else (1e2 if r > 1e2 else r)) if isfinite(r) else -1e3
-            )
-            if key > best:
-                best, worst = key, j
-            if lv > level:
-                level = lv
+            # worst: highest level, then highest clipped finite ratio; the first on ties
+            # (the same keys as _result(), compared exactly as np.argmax does)
+            level, worst, best = OK, 0, -math.inf
+            for j in range(8):
+                r, lv = ratios[j], levels[j]
+                key = lv * 1000.0 + (
+                    (-1e2 if r < -1e2 else (1e2 if r > 1e2 else r)) if isfinite(r) else -1e3
+                )
+                if key > best:
+                    best, worst = key, j
+                if lv > level:
+                    level = lv
         return SafetySample(
             yq_l,
             yq_r,

@@ -14,8 +14,8 @@ unloading ``(Q0 - Q)/Q0``; per wheelset: track-shift force H. Limits:
 Each criterion becomes a ratio ``value / limit``; a level is OK below
 ``warn_fraction``, WARN from it, ERROR from 1; a level clears only when the
 ratio falls below (its threshold - ``hysteresis_fraction``). The state
-machine is computed vectorised over a batch (:func:`alarm_levels`) or one
-sample at a time (:class:`AlarmState`), with identical results.
+machine is computed vectorised over a batch (:func:`assess`) or one
+sample at a time (:class:`SafetyStream`), with identical results.
 
 Sliding means are windows in **distance** travelled, not time: sample i
 averages every sample whose distance lies in (s_i - L, s_i]. Both the batch

@@ -5,8 +5,9 @@ this script publishes six wheelsets' sensor topics at a fixed rate and
 subscribes to the node's safety outputs, all over DDS on loopback.
 
 - latency: from just before the last input of a sample (its deflection
-  message) is published to the arrival here of that sample's last wrench
-  (two DDS hops and this process's own Python included: an upper bound);
+  message) is published to the arrival of that sample's last wrench in a
+  separate receiving process (two DDS hops and the receiver's rclpy callback
+  included: an upper bound);
 - CPU share: the node process's user + system time over the run / wall time;
 - sustained rate: the highest rate at which >= 99 % of the samples come out
   and the p99 latency stays below 20 ms (no backlog building up).
@@ -24,15 +25,14 @@ from __future__ import annotations
 
 import argparse
 import os
+import select
 import signal
 import struct
 import subprocess
 import sys
 import tempfile
-import threading
 import time
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 
@@ -42,7 +42,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from test.ros.synthetic import sensor_messages  # noqa: E402
-from wr_force_monitor.config.params import load_params  # noqa: E402
+from wr_force_monitor.config.params import MonitorParams, load_params  # noqa: E402
 
 DOMAIN = 180 + os.getpid() % 20
 EXECUTOR = os.environ.get("BENCH_NODE_EXECUTOR", "events")
@@ -54,26 +54,75 @@ def cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def spin(ex: Any, ctx: Any) -> None:
-    from rclpy.executors import ExternalShutdownException
+def output_topics(params: MonitorParams, outputs: str) -> tuple[str, list[str]]:
+    """The timed topic (last wheelset's right wrench, its sample's last wrench) and the others."""
+    last_ws = params.vehicle.wheelsets[-1].id
+    timed = f"/wr_force_monitor/{last_ws}/right/contact_wrench"
+    others = []
+    if outputs == "all":
+        for ws in params.vehicle.wheelsets:
+            others += [
+                f"/wr_force_monitor/{ws.id}/{side}/contact_wrench" for side in ("left", "right")
+            ]
+            others.append(f"/wr_force_monitor/{ws.id}/safety")
+        others.remove(timed)
+    return timed, others
 
+
+def receive(params_file: Path, outputs: str, out_file: Path) -> int:
+    """The receiving process: arrival time of every timed output, written at SIGINT.
+
+    A process of its own (EventsExecutor, raw messages), so that neither the
+    publishing loop nor a Python executor in the same interpreter delays it.
+    """
+    import rclpy
+    from geometry_msgs.msg import WrenchStamped
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.experimental.events_executor import EventsExecutor
+    from rclpy.node import Node
+    from sensor_msgs.msg import JointState
+
+    params = load_params(params_file)
+    timed, others = output_topics(params, outputs)
+    rclpy.init()
+    node = Node("bench_receiver")
+    stamps: list[int] = []
+    arrivals: list[int] = []
+
+    def on_output(data: bytes) -> None:
+        arrivals.append(time.monotonic_ns())
+        sec, nanosec = STAMP.unpack_from(data, 4)  # after the CDR encapsulation header
+        stamps.append(sec * 1_000_000_000 + nanosec)
+
+    def ignore(data: bytes) -> None:
+        return None
+
+    subs = [node.create_subscription(WrenchStamped, timed, on_output, 1000, raw=True)]
+    for topic in others:
+        ty = JointState if topic.endswith("/safety") else WrenchStamped
+        subs.append(node.create_subscription(ty, topic, ignore, 1000, raw=True))
+    ex = EventsExecutor()
+    ex.add_node(node)
+    ready = False
     try:
-        while ctx.ok():
+        while rclpy.ok():
             ex.spin_once(timeout_sec=0.05)
-    except ExternalShutdownException:
+            if not ready and node.count_publishers(timed) > 0:
+                ready = True
+                print("ready", flush=True)
+    except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    np.save(out_file, np.array([stamps, arrivals], dtype=np.int64))
+    return 0
 
 
 def run_rate(
     rate_hz: float, seconds: float, params_file: Path, *, floor: bool = False, outputs: str = "one"
 ) -> dict[str, float]:
     import rclpy
-    from geometry_msgs.msg import WrenchStamped
     from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
     from rclpy.node import Node
     from rclpy.qos import qos_profile_sensor_data
-    from sensor_msgs.msg import JointState
 
     params = load_params(params_file)
     n = round(rate_hz * seconds)
@@ -86,66 +135,55 @@ def run_rate(
     cmd += ["--params", str(params_file), "--executor", EXECUTOR]
     log = Path(os.environ.get("BENCH_NODE_LOG", os.devnull)).open("w")  # noqa: SIM115
     child = subprocess.Popen(cmd, env=env, cwd=ROOT, stdout=log, stderr=subprocess.STDOUT)
+    arrivals_file = params_file.with_name(f"arrivals_{rate_hz:g}_{floor}.npy")
+    receiver_cmd = [sys.executable, __file__, "--receive", str(arrivals_file)]
+    receiver_cmd += ["--outputs", outputs, "--params", str(params_file)]
+    receiver = subprocess.Popen(
+        receiver_cmd,
+        env=env,
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+    )
     ctx = Context()
     rclpy.init(context=ctx, domain_id=DOMAIN)
     node = Node("bench", context=ctx)
-    sent: dict[int, int] = {}
-    got: dict[int, int] = {}
-
-    def on_output(data: bytes) -> None:
-        sec, nanosec = STAMP.unpack_from(data, 4)  # after the CDR encapsulation header
-        got.setdefault(sec * 10**9 + nanosec, time.monotonic_ns())
-
-    def ignore(data: bytes) -> None:
-        return None
-
-    # timed: the last wheelset's right wrench, published last of its sample's outputs but one
-    last_ws = params.vehicle.wheelsets[-1].id
-    out_topic = f"/wr_force_monitor/{last_ws}/right/contact_wrench"
-    node.create_subscription(WrenchStamped, out_topic, on_output, 1000, raw=True)
-    if outputs == "all":
-        for ws in params.vehicle.wheelsets:
-            for side in ("left", "right"):
-                topic = f"/wr_force_monitor/{ws.id}/{side}/contact_wrench"
-                if topic != out_topic:
-                    node.create_subscription(WrenchStamped, topic, ignore, 1000, raw=True)
-            node.create_subscription(
-                JointState, f"/wr_force_monitor/{ws.id}/safety", ignore, 1000, raw=True
-            )
     types = {t: type(m) for _, t, m in msgs}
     pubs = {t: node.create_publisher(ty, t, qos_profile_sensor_data) for t, ty in types.items()}
-    ex = SingleThreadedExecutor(context=ctx)  # the EventsExecutor holds the GIL while it waits
-    ex.add_node(node)
     end = time.monotonic() + 30
     while time.monotonic() < end and not all(p.get_subscription_count() for p in pubs.values()):
-        ex.spin_once(timeout_sec=0.05)
-    while time.monotonic() < end and node.count_publishers(out_topic) == 0:
-        ex.spin_once(timeout_sec=0.05)
-    deflection = f"/{last_ws}/primary/deflection"
-    spinner = threading.Thread(target=spin, args=(ex, ctx), daemon=True)
-    spinner.start()  # receives the outputs while this thread publishes
+        time.sleep(0.05)
+    assert receiver.stdout is not None
+    readable, _, _ = select.select([receiver.stdout], [], [], 30.0)
+    if not readable or receiver.stdout.readline().strip() != b"ready":
+        for proc in (receiver, child):
+            proc.kill()
+        raise RuntimeError("the receiving process saw no output publisher within 30 s")
+    deflection = f"/{params.vehicle.wheelsets[-1].id}/primary/deflection"
+    sent: dict[int, int] = {}
     t0 = time.monotonic_ns()
     cpu0 = cpu_seconds(child.pid)
+    own0 = time.process_time()
     first = msgs[0][0]
     for t_ns, topic, msg in msgs:
         ahead = t0 + (t_ns - first) - time.monotonic_ns()
         if ahead > 0:
             time.sleep(ahead * 1e-9)
         if topic == deflection:
-            sent[t_ns] = time.monotonic_ns()
+            sent[t_ns] = time.monotonic_ns()  # just before the sample's last input goes out
         pubs[topic].publish(msg)
-    stop = time.monotonic() + 2.0
-    while time.monotonic() < stop and len(got) < len(sent):
-        time.sleep(0.01)
     wall = (time.monotonic_ns() - t0) * 1e-9
     cpu = cpu_seconds(child.pid) - cpu0
-    child.send_signal(signal.SIGINT)
+    own = time.process_time() - own0
+    time.sleep(1.0)  # the last outputs on their way
+    for proc in (receiver, child):
+        proc.send_signal(signal.SIGINT)
+    receiver.wait(timeout=30)
     child.wait(timeout=30)
     log.close()
-    ctx.try_shutdown()
-    spinner.join(timeout=5)
-    ex.shutdown()
     node.destroy_node()
+    ctx.try_shutdown()
+    stamps, arrivals = np.load(arrivals_file)
+    got = dict(zip(stamps.tolist(), arrivals.tolist(), strict=True))
     lat = np.array([got[k] - sent[k] for k in sent if k in got]) * 1e-6
     return {
         "rate_hz": rate_hz,
@@ -153,6 +191,7 @@ def run_rate(
         "p50_ms": float(np.percentile(lat, 50)) if lat.size else float("nan"),
         "p99_ms": float(np.percentile(lat, 99)) if lat.size else float("nan"),
         "cpu_share": cpu / wall,
+        "publisher_cpu_share": own / wall,  # this script's own publishing (same 2 cores)
     }
 
 
@@ -167,7 +206,11 @@ def main() -> int:
         help="subscribe to the timed output only, or to all eighteen",
     )
     ap.add_argument("--floor", action="store_true", help="also run the do-nothing floor node")
+    ap.add_argument("--receive", type=Path, help=argparse.SUPPRESS)  # the receiving process
+    ap.add_argument("--params", type=Path, help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.receive is not None:
+        return receive(args.params, args.outputs, args.receive)
     with tempfile.TemporaryDirectory() as tmp:
         params_file = Path(tmp) / "p.yaml"
         params_file.write_text((ROOT / "config" / "ita_tram.yaml").read_text())
@@ -189,7 +232,8 @@ def main() -> int:
             print(
                 f"{rate:6.0f} Hz x 6 wheelsets: latency p50 {r['p50_ms']:.2f} ms, "
                 f"p99 {r['p99_ms']:.2f} ms, node CPU {100 * r['cpu_share']:.1f} % of one core, "
-                f"{100 * r['received']:.1f} % of samples out{'' if keeps_up else '  (falls behind)'}",
+                f"{100 * r['received']:.1f} % of samples out{'' if keeps_up else '  (falls behind)'}; "
+                f"publisher CPU {100 * r['publisher_cpu_share']:.0f} %",
                 flush=True,
             )
         print(f"highest rate sustained without backlog: {best:.0f} Hz (goal 1000 Hz)")

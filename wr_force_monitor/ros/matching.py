@@ -110,15 +110,20 @@ class StampBuffer(Generic[S]):
 
     def nearest(self, stamp_ns: int, tolerance_ns: int) -> S | None:
         """The sample nearest to ``stamp_ns`` within the tolerance (earlier one on a tie)."""
-        pos = bisect.bisect_left(self.stamps, stamp_ns)
-        best: S | None = None
-        best_d = tolerance_ns + 1
-        for i in (pos - 1, pos):
-            if 0 <= i < len(self.stamps):
-                d = abs(self.stamps[i] - stamp_ns)
-                if d < best_d:
-                    best, best_d = self.samples[i], d
-        return best
+        # Hot path (four per released sample): the two neighbours compared directly.
+        stamps = self.stamps
+        pos = bisect.bisect_left(stamps, stamp_ns)  # stamps[pos - 1] < stamp_ns <= stamps[pos]
+        if pos < len(stamps):
+            after = stamps[pos] - stamp_ns
+            if pos and stamp_ns - stamps[pos - 1] <= after:
+                pos -= 1
+                after = stamp_ns - stamps[pos]
+        elif pos:
+            pos -= 1
+            after = stamp_ns - stamps[pos]
+        else:
+            return None
+        return self.samples[pos] if after <= tolerance_ns else None
 
     def drop_before(self, stamp_ns: int) -> None:
         k = bisect.bisect_left(self.stamps, stamp_ns)
@@ -165,6 +170,13 @@ class WheelsetMatcher:
         return self._arrived(Input.SPEED, sample.stamp_ns, trimmed, received_ns)
 
     def add_deflection(self, sample: DeflectionSample, received_ns: int) -> list[MatchedSample]:
+        if not self._pending:
+            # Hot path (the reference usually arrives last, nothing waiting): matched at
+            # once, released at once if complete; what _release would do with one pending.
+            m = self._match(sample)
+            if m.complete:
+                self._drop_before(m.stamp_ns)
+                return [m]
         self._pending.append(_Pending(sample, received_ns, self._found(sample.stamp_ns)))
         return self._release(received_ns)
 
@@ -213,22 +225,29 @@ class WheelsetMatcher:
         right = self.right.nearest(t, tol)
         bogie = self.bogie.nearest(t, tol)
         speed = self.speed.nearest(t, tol)
-        found = (left, right, bogie, speed)
-        missing = tuple(
-            INPUT_LABELS[i]
-            for i, s in enumerate(found)
-            if s is None and (self.need_bogie or i != Input.BOGIE_IMU)
-        )
+        if (
+            left is not None
+            and right is not None
+            and speed is not None
+            and (bogie is not None or not self.need_bogie)
+        ):
+            missing: tuple[str, ...] = ()  # hot path: no tuple built when nothing is missing
+        else:
+            missing = tuple(
+                INPUT_LABELS[i]
+                for i, s in enumerate((left, right, bogie, speed))
+                if s is None and (self.need_bogie or i != Input.BOGIE_IMU)
+            )
         return MatchedSample(
-            stamp_ns=t,
-            left_force=left.specific_force if left is not None else NAN3,
-            right_force=right.specific_force if right is not None else NAN3,
-            yaw_rate=bogie.yaw_rate if bogie is not None else NAN,
-            speed_m_s=speed.speed_m_s if speed is not None else NAN,
-            position=ref.position,
-            velocity=ref.velocity,
-            complete=not missing,
-            missing=missing,
+            t,
+            left.specific_force if left is not None else NAN3,
+            right.specific_force if right is not None else NAN3,
+            bogie.yaw_rate if bogie is not None else NAN,
+            speed.speed_m_s if speed is not None else NAN,
+            ref.position,
+            ref.velocity,
+            not missing,
+            missing,
         )
 
     def _release(self, now_ns: int) -> list[MatchedSample]:
@@ -250,7 +269,11 @@ class WheelsetMatcher:
         if not n_release:
             return []
         out = [self._match(pending.popleft().sample) for _ in range(n_release)]
-        horizon = out[-1].stamp_ns - self.tolerance_ns
+        self._drop_before(out[-1].stamp_ns)
+        return out
+
+    def _drop_before(self, released_ns: int) -> None:
+        """Forget samples no later reference can match (they are older than the tolerance)."""
+        horizon = released_ns - self.tolerance_ns
         for buf in (self.left, self.right, self.bogie, self.speed):
             buf.drop_before(horizon)
-        return out

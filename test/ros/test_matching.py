@@ -4,14 +4,21 @@ from __future__ import annotations
 
 import math
 from types import SimpleNamespace
+from typing import Any
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from test.ros.synthetic import deflection, imu, speed
 from wr_force_monitor.ros.matching import (
+    NAN,
+    NAN3,
+    NAN4,
     DeflectionSample,
     ImuSample,
     Input,
+    MatchedSample,
     SpeedSample,
     StampBuffer,
     WheelsetMatcher,
@@ -159,3 +166,132 @@ def test_joint_order_is_taken_from_the_names() -> None:
     d = deflection_sample(msg, c)
     assert d is not None and d.position == (1.0, 2.0, 3.0, 4.0) and d.stamp_ns == 1_000_000_005
     assert all(math.isnan(v) for v in d.velocity)
+
+
+# -- the incremental matcher equals the plain algorithm ------------------------------
+
+
+def brute_nearest(stamps: list[int], t: int, tol: int) -> int | None:
+    """Index of the stamp nearest to t within tol, the earlier on a tie (by scanning all)."""
+    best = None
+    for i, s in enumerate(stamps):
+        d = abs(s - t)
+        if d <= tol and (best is None or d < abs(stamps[best] - t)):
+            best = i
+    return best
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.integers(0, 40), max_size=12, unique=True).map(sorted),
+    st.integers(-5, 45),
+    st.integers(0, 6),
+)
+def test_nearest_equals_a_scan(stamps: list[int], t: int, tol: int) -> None:
+    b: StampBuffer[SpeedSample] = StampBuffer()
+    for s in stamps:
+        b.add(SpeedSample(s, float(s)))
+    i = brute_nearest(stamps, t, tol)
+    assert b.nearest(t, tol) == (None if i is None else SpeedSample(stamps[i], float(stamps[i])))
+    assert b.has_within(t, tol) == (i is not None)
+
+
+class PlainMatcher:
+    """The matching rule of matching.py written plainly: every pending sample matched
+    again on every input (by scanning the buffers), released up to the last complete
+    one and whatever waited longer than give_up. Shares the buffers' retention
+    (StampBuffer) so that only the release logic is compared."""
+
+    def __init__(self, tol: int, give_up: int, need_bogie: bool, capacity: int) -> None:
+        self.tol, self.give_up, self.need_bogie = tol, give_up, need_bogie
+        self.bufs = {slot: StampBuffer(capacity) for slot in list(Input)[:4]}
+        self.pending: list[tuple[DeflectionSample, int]] = []
+
+    def nearest(self, slot: Input, t: int) -> Any:
+        b = self.bufs[slot]
+        i = brute_nearest(b.stamps, t, self.tol)
+        return None if i is None else b.samples[i]
+
+    def match(self, ref: DeflectionSample) -> MatchedSample:
+        left, right, bogie, speed = (self.nearest(s, ref.stamp_ns) for s in list(Input)[:4])
+        labels = ("left_imu", "right_imu", "bogie_imu", "speed")
+        missing = tuple(
+            lab
+            for lab, s, slot in zip(labels, (left, right, bogie, speed), Input, strict=False)
+            if s is None and (self.need_bogie or slot is not Input.BOGIE_IMU)
+        )
+        return MatchedSample(
+            ref.stamp_ns,
+            left.specific_force if left else NAN3,
+            right.specific_force if right else NAN3,
+            bogie.yaw_rate if bogie else NAN,
+            speed.speed_m_s if speed else NAN,
+            ref.position,
+            ref.velocity,
+            not missing,
+            missing,
+        )
+
+    def release(self, now: int) -> list[MatchedSample]:
+        matched = [self.match(p) for p, _ in self.pending]
+        last = max((i for i, m in enumerate(matched) if m.complete), default=-1)
+        n = 0
+        for i, (_, received) in enumerate(self.pending):
+            if i <= last or now - received > self.give_up:
+                n = i + 1
+            else:
+                break
+        del self.pending[:n]
+        if n:
+            for b in self.bufs.values():
+                b.drop_before(matched[n - 1].stamp_ns - self.tol)
+        return matched[:n]
+
+    def add(self, slot: Input, sample: Any, now: int) -> list[MatchedSample]:
+        if slot is Input.DEFLECTION:
+            self.pending.append((sample, now))
+            return self.release(now)
+        self.bufs[slot].add(sample)
+        return self.release(now) if self.pending else []
+
+
+# one event: (input, stamp step in 0.5 ms, receive delay in 0.1 ms); input 5 = a timer poll.
+# Steps near the 2 ms tolerance make samples at exactly the tolerance common.
+events = st.lists(
+    st.tuples(st.integers(0, 5), st.integers(1, 8), st.integers(0, 400)), min_size=40, max_size=200
+)
+
+
+@settings(max_examples=200, deadline=None)
+@given(events, st.booleans(), st.sampled_from([3, 512]))
+def test_incremental_matcher_equals_the_plain_rule(
+    evs: list[tuple[int, int, int]], need_bogie: bool, capacity: int
+) -> None:
+    tol, give_up = 2 * MS, 300 * MS
+    m = WheelsetMatcher(tol * 1e-9, give_up * 1e-9, need_bogie=need_bogie)
+    for buf in (m.left, m.right, m.bogie, m.speed):
+        buf.capacity = capacity  # 3: the buffers drop their oldest samples often
+    ref = PlainMatcher(tol, give_up, need_bogie, capacity)
+    last = dict.fromkeys(range(5), 0)
+    now = 0
+    for kind, step, delay in evs:
+        now += delay * MS // 10
+        if kind == 5:
+            assert m.poll(now) == ref.release(now)
+            continue
+        last[kind] += step * MS // 2  # stamps increase on each topic, 0.5 ms grid
+        t = last[kind]
+        slot = Input(kind)
+        if slot is Input.DEFLECTION:
+            d = DeflectionSample(t, (t * 1e-9, 0.0, 0.0, 0.0), NAN4)
+            got = m.add_deflection(d, now)
+            want = ref.add(slot, d, now)
+        elif slot is Input.SPEED:
+            got = m.add_speed(SpeedSample(t, float(t)), now)
+            want = ref.add(slot, SpeedSample(t, float(t)), now)
+        else:
+            sample = ImuSample(t, (0.0, float(t), 9.81), float(kind))
+            got = m.add_imu(slot, sample, now)
+            want = ref.add(slot, sample, now)
+        assert got == want
+        assert m.pending == len(ref.pending)

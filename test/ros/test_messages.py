@@ -7,6 +7,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from rclpy.serialization import deserialize_message
 
 from test.ros.synthetic import Episode, sensor_messages, write_bag
@@ -59,6 +61,41 @@ def test_single_message_encoding_equals_the_vectorised_one() -> None:
     assert w.encode_one(5, wrench_values(3.0, 4.0)) == w.encode(
         np.array([5]), np.array([wrench_values(3.0, 4.0)])
     )
+
+
+@settings(max_examples=100, deadline=None)
+@given(
+    st.integers(0, 2**31 * 10**9 - 1),
+    st.text(alphabet="abcdefghij_/0123456789", max_size=21),
+    st.lists(st.floats(width=64), min_size=6, max_size=6),
+    st.lists(st.text(alphabet="abc_xyz", max_size=9), max_size=7),
+)
+def test_single_message_encoding_reads_back_with_rclpy(
+    stamp: int, frame: str, wrench: list[float], names: list[str]
+) -> None:
+    """encode_one (one Struct.pack) for any frame and name lengths: rclpy reads it back,
+    and it is the vectorised encoding's bytes (rclpy's own bytes differ in the padding,
+    which it leaves uninitialised)."""
+    from geometry_msgs.msg import WrenchStamped
+    from sensor_msgs.msg import JointState
+
+    layout = wrench_stamped_layout(frame)
+    data = layout.encode_one(stamp, wrench)
+    assert data == layout.encode(np.array([stamp]), np.array([wrench]))
+    w = deserialize_message(data, WrenchStamped)
+    assert (w.header.stamp.sec * 10**9 + w.header.stamp.nanosec, w.header.frame_id) == (
+        stamp,
+        frame,
+    )
+    f, t = w.wrench.force, w.wrench.torque
+    np.testing.assert_array_equal([f.x, f.y, f.z, t.x, t.y, t.z], wrench)  # NaN = NaN
+    position = [float(i) - 0.5 for i in range(len(names))]
+    js_layout = joint_state_layout(frame, names)
+    data = js_layout.encode_one(stamp, position)
+    assert data == js_layout.encode(np.array([stamp]), np.array(position).reshape(1, -1))
+    js = deserialize_message(data, JointState)
+    assert js.header.stamp.sec * 10**9 + js.header.stamp.nanosec == stamp
+    assert (list(js.name), list(js.position), list(js.velocity)) == (names, position, [])
 
 
 def test_safety_cdr_layout_deserializes_like_rclpy() -> None:

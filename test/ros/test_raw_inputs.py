@@ -10,6 +10,7 @@ from rclpy.serialization import serialize_message
 
 from test.ros.synthetic import deflection, imu, speed
 from wr_force_monitor.ros.raw_inputs import (
+    JointStateReader,
     imu_values,
     joint_state_values,
     raw_stamp_ns,
@@ -72,3 +73,56 @@ def test_unexpected_bytes_are_left_to_rclpy() -> None:
     assert imu_values(data[:40]) is None  # truncated
     assert twist_speed(b"") is None
     assert joint_state_values(data[:20]) is None
+
+
+joint_names = st.sampled_from(
+    [
+        ("left_vertical", "right_vertical", "left_lateral", "right_lateral"),
+        ("right_lateral", "left_vertical", "left_lateral", "right_vertical"),
+        ("left_vertical", "right_vertical", "left_lateral"),
+        ("left_vertical", "right_vertical", "left_lateral", "right_lateral", "extra"),
+        ("left_vertical", "right_vertical", "left_lateral", "right_laterak"),
+    ]
+)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(
+        st.tuples(stamps, st.sampled_from(["primary", "ws1", "p"]), joint_names, st.data()),
+        min_size=1,
+        max_size=8,
+    )
+)
+def test_joint_state_reader_equals_the_plain_reader_when_names_change(
+    msgs: list[tuple[int, str, tuple[str, ...], st.DataObject]],
+) -> None:
+    """One reader over a topic whose frame_id and names change between messages."""
+    reader = JointStateReader()
+    for t, frame, names, data in msgs:
+        n = len(names)
+        m = deflection(t, (0.0, 0.0, 0.0, 0.0), names=names)
+        m.header.frame_id = frame
+        m.position = data.draw(st.lists(values, min_size=n, max_size=n))
+        m.velocity = data.draw(st.one_of(st.just([]), st.lists(values, min_size=n, max_size=n)))
+        raw = serialize_message(m)
+        got, want = reader.read(raw), joint_state_values(raw)
+        assert got is not None and want is not None
+        assert (got[0], list(got[1])) == (want[0], want[1]) == (t, list(names))
+        assert all(same(a, b) for a, b in zip(got[2], want[2], strict=True))
+        assert all(same(a, b) for a, b in zip(got[3], want[3], strict=True))
+        assert len(got[2]) == n and len(got[3]) == len(m.velocity)
+        for cut in range(1, 17):  # truncated after a cached layout: refused like the plain reader
+            assert (reader.read(raw[:-cut]) is None) == (joint_state_values(raw[:-cut]) is None)
+        assert reader.read(raw[:-12]) is None  # the effort count and more are gone
+
+
+def test_joint_state_reader_checks_the_stamp_and_endianness_of_cached_layouts() -> None:
+    reader = JointStateReader()
+    raw = serialize_message(deflection(5, (1.0, 2.0, 3.0, 4.0)))
+    assert reader.read(raw) is not None
+    bad_nsec = raw[:8] + (1_000_000_000).to_bytes(4, "little") + raw[12:]
+    assert reader.read(bad_nsec) is None
+    assert reader.read(b"\x01\x00" + raw[2:]) is None  # big endian
+    got = reader.read(raw)
+    assert got is not None and got[0] == 5 and got[2] == (1.0, 2.0, 3.0, 4.0)

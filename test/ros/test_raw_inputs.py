@@ -91,13 +91,14 @@ joint_names = st.sampled_from(
     st.lists(
         st.tuples(stamps, st.sampled_from(["primary", "ws1", "p"]), joint_names, st.data()),
         min_size=1,
-        max_size=8,
+        max_size=10,
     )
 )
 def test_joint_state_reader_equals_the_plain_reader_when_names_change(
     msgs: list[tuple[int, str, tuple[str, ...], st.DataObject]],
 ) -> None:
-    """One reader over a topic whose frame_id and names change between messages."""
+    """One reader over a topic whose frame_id, names and value lengths change between
+    messages (the cached layouts must notice)."""
     reader = JointStateReader()
     for t, frame, names, data in msgs:
         n = len(names)
@@ -105,6 +106,7 @@ def test_joint_state_reader_equals_the_plain_reader_when_names_change(
         m.header.frame_id = frame
         m.position = data.draw(st.lists(values, min_size=n, max_size=n))
         m.velocity = data.draw(st.one_of(st.just([]), st.lists(values, min_size=n, max_size=n)))
+        m.effort = data.draw(st.lists(values, max_size=2))
         raw = serialize_message(m)
         got, want = reader.read(raw), joint_state_values(raw)
         assert got is not None and want is not None

@@ -123,20 +123,6 @@ def _names(data: bytes, pos: int) -> tuple[list[str], int] | None:
     return names, pos
 
 
-def _joint_values(data: bytes, pos: int) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
-    """Positions and velocities from body offset ``pos`` (after the names; efforts checked)."""
-    parts = []
-    for _ in range(3):  # position, velocity, effort
-        got = _doubles(data, pos)
-        if got is None:
-            return None
-        values, pos = got
-        parts.append(values)
-    if BODY + pos > len(data):
-        return None
-    return parts[0], parts[1]
-
-
 def joint_state_values(
     data: bytes,
 ) -> tuple[int, list[str], list[float], list[float]] | None:
@@ -149,10 +135,29 @@ def joint_state_values(
     if got is None:
         return None
     names, pos = got
-    values = _joint_values(data, pos)
+    values = _effort_too(data, pos)
     if values is None:
         return None
     return stamp, names, list(values[0]), list(values[1])
+
+
+def _values_layout(after: int, counts: tuple[int, int, int]) -> tuple[struct.Struct, int, int]:
+    """One Struct for the position, velocity and effort sequences starting at body offset
+    ``after`` with these lengths (counts included), and the indexes of the position and
+    velocity counts in its values (the effort count is the last)."""
+    fmt, pos, at, where = "<", after, 0, []
+    for n in counts:
+        pad = (-pos) % 4
+        fmt += f"{pad}xI"
+        pos += pad + 4
+        where.append(at)
+        at += 1
+        if n:
+            pad = (-pos) % 8
+            fmt += f"{pad}x{n}d"
+            pos += pad + 8 * n
+            at += n
+    return struct.Struct(fmt), where[0], where[1]
 
 
 class JointStateReader:
@@ -161,14 +166,19 @@ class JointStateReader:
     The bytes from the frame_id's length to the end of the name list are kept from
     the last fully parsed message; a message that starts with the same bytes after
     its stamp has the same frame_id and names, so only the stamp and the values are
-    read (the check is one ``bytes.startswith``). Names come back as the same tuple
-    object each time, so callers can cache what they derive from them.
+    read (the check is one ``bytes.startswith``), with one Struct for the three value
+    sequences when their lengths are the last message's (the counts are checked).
+    Names come back as the same tuple object each time, so callers can cache what
+    they derive from them.
     """
 
     def __init__(self) -> None:
         self._layout = b""  # frame_id length .. end of the names, of the last message
         self._names: tuple[str, ...] = ()
         self._after_names = 0  # body offset after the names
+        self._counts = (-1, -1, -1)  # position, velocity, effort lengths of the last message
+        self._values = struct.Struct("")
+        self._i_pos = self._i_vel = 0
 
     def read(
         self, data: bytes
@@ -183,10 +193,18 @@ class JointStateReader:
             sec, nsec = _STAMP.unpack_from(data, BODY)
             if nsec >= 1_000_000_000:
                 return None
-            values = _joint_values(data, self._after_names)
+            stamp = sec * 1_000_000_000 + nsec
+            at = BODY + self._after_names
+            if at + self._values.size <= len(data):
+                v = self._values.unpack_from(data, at)
+                n_pos, n_vel, n_eff = self._counts
+                i, j = self._i_pos, self._i_vel
+                if v[i] == n_pos and v[j] == n_vel and v[-1] == n_eff:
+                    return stamp, self._names, v[i + 1 : i + 1 + n_pos], v[j + 1 : j + 1 + n_vel]
+            values = self._read_values(data, self._after_names)
             if values is None:
                 return None
-            return sec * 1_000_000_000 + nsec, self._names, values[0], values[1]
+            return stamp, self._names, values[0], values[1]
         h = _header(data)
         if h is None:
             return None
@@ -195,9 +213,37 @@ class JointStateReader:
         if got is None:
             return None
         names, after = got
-        values = _joint_values(data, after)
+        values = self._read_values(data, after)
         if values is None:
             return None
         self._layout = data[BODY + 8 : BODY + after]
         self._names, self._after_names = tuple(names), after
         return stamp, self._names, values[0], values[1]
+
+    def _read_values(
+        self, data: bytes, after: int
+    ) -> tuple[tuple[float, ...], tuple[float, ...]] | None:
+        """The general reading of the values; keeps their layout for the next message."""
+        got = _effort_too(data, after)
+        if got is None:
+            return None
+        position, velocity, n_effort = got
+        counts = (len(position), len(velocity), n_effort)
+        if counts != self._counts or after != self._after_names:
+            self._values, self._i_pos, self._i_vel = _values_layout(after, counts)
+            self._counts = counts
+        return position, velocity
+
+
+def _effort_too(data: bytes, pos: int) -> tuple[tuple[float, ...], tuple[float, ...], int] | None:
+    """Positions, velocities and the number of efforts from body offset ``pos``."""
+    parts = []
+    for _ in range(3):  # position, velocity, effort
+        got = _doubles(data, pos)
+        if got is None:
+            return None
+        values, pos = got
+        parts.append(values)
+    if BODY + pos > len(data):
+        return None
+    return parts[0], parts[1], len(parts[2])

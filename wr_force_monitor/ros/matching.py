@@ -126,6 +126,9 @@ class StampBuffer(Generic[S]):
         return self.samples[pos] if after <= tolerance_ns else None
 
     def drop_before(self, stamp_ns: int) -> None:
+        """Forget the samples older than ``stamp_ns``, once more than 64 of them are."""
+        if len(self.stamps) <= 64:  # hot path (every release): nothing to drop, no search
+            return
         k = bisect.bisect_left(self.stamps, stamp_ns)
         if k > 64:
             del self.stamps[:k]

@@ -11,8 +11,10 @@ from rclpy.serialization import deserialize_message, serialize_message
 from wr_force_monitor.bag.cdr_size import trim_serialization
 from wr_force_monitor.ros.diagnostics_cdr import DiagnosticArrayEncoder, Status
 
-# ROS strings are C strings: no NUL (the node never writes one)
-text = st.text(st.characters(blacklist_characters="\x00"), max_size=12)
+# ROS strings are UTF-8 C strings: no NUL, no lone surrogate (the node writes neither)
+text = st.text(
+    st.characters(blacklist_categories=("Cs",), blacklist_characters="\x00"), max_size=12
+)
 statuses = st.lists(
     st.tuples(
         st.integers(0, 3),

@@ -38,11 +38,10 @@ from wr_force_monitor.bag.writer import Opener
 from wr_force_monitor.config.params import NODE_NAME, MonitorParams
 from wr_force_monitor.errors import ConfigError
 from wr_force_monitor.ros.cdr import FixedLayout, joint_state_layout, wrench_stamped_layout
+from wr_force_monitor.ros.diagnostics_cdr import DiagnosticArrayEncoder
 from wr_force_monitor.ros.messages import (
     SAFETY_FIELDS,
     contact_frame,
-    diagnostic_array,
-    diagnostic_status,
     status_name,
     wrench_values,
 )
@@ -64,6 +63,7 @@ ALARM_QOS_PROFILE = QoSProfile(  # type: ignore[no-untyped-call]
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 OUTPUT_DEPTH = 10
+DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 #: Inputs: sensor-data QoS (best effort, keep last, volatile) with a deeper queue than
 #: rclpy's qos_profile_sensor_data (5): half a second at 100 Hz rides out a stall of
 #: the process without losing samples.
@@ -237,7 +237,9 @@ class MonitorNode(Node):
                 safety_topic=safety.topic_name,
             )
         self._pub_alarms = self.create_publisher(DiagnosticArray, "~/alarms", ALARM_QOS_PROFILE)
-        self._qos[self._pub_alarms.topic_name] = ALARM_QOS
+        self._alarms_topic = self._pub_alarms.topic_name
+        self._qos[self._alarms_topic] = ALARM_QOS
+        self._diagnostics_cdr = DiagnosticArrayEncoder()
         self._pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", OUTPUT_DEPTH)
         self._qos["/diagnostics"] = DEFAULT_QOS
 
@@ -297,22 +299,26 @@ class MonitorNode(Node):
     def _publish_statuses(
         self, stamp_ns: int, statuses: list[tuple[str, StatusFields]], now: int
     ) -> None:
-        arr = diagnostic_array(stamp_ns, [diagnostic_status(w, f) for w, f in statuses])
-        self._pub_alarms.publish(arr)
-        self.recorder.record(self._pub_alarms.topic_name, arr, now)
+        # Written straight to CDR (ros/diagnostics_cdr.py): rclpy messages for six statuses
+        # cost ~2 ms, which would delay the samples queued behind a periodic alarm.
+        alarms = [(lv, status_name(w), msg, w, keys) for w, (lv, msg, keys) in statuses]
+        data = self._diagnostics_cdr.encode(stamp_ns, alarms)
+        self._pub_alarms.publish(data)
+        self.recorder.record_serialized(self._alarms_topic, DIAGNOSTIC_ARRAY, data, now, stamp_ns)
         self._publish_diagnostics(stamp_ns, statuses, now)
 
     def _publish_diagnostics(
         self, stamp_ns: int, statuses: list[tuple[str, StatusFields]], now: int
     ) -> None:
-        diag = []
-        for wid, (level, message, keys) in statuses:
-            fields = (level, message, keys + self.core.input_counts(wid))
-            diag.append(diagnostic_status(wid, fields, status_name(wid)))
-        diag.append(diagnostic_status("recorder", self.recorder.status(), STATUS_NAME))
-        arr = diagnostic_array(stamp_ns, diag)
-        self._pub_diag.publish(arr)
-        self.recorder.record("/diagnostics", arr, now)
+        diag = [
+            (lv, status_name(w), msg, w, keys + self.core.input_counts(w))
+            for w, (lv, msg, keys) in statuses
+        ]
+        lv, msg, keys = self.recorder.status()
+        diag.append((lv, STATUS_NAME, msg, "recorder", keys))
+        data = self._diagnostics_cdr.encode(stamp_ns, diag)
+        self._pub_diag.publish(data)
+        self.recorder.record_serialized("/diagnostics", DIAGNOSTIC_ARRAY, data, now, stamp_ns)
 
     def _on_timer(self) -> None:
         now = self._now_ns()
@@ -323,11 +329,7 @@ class MonitorNode(Node):
             self._publish_statuses(now, [(ch.wheelset_id, ch.status)], now)
         if now - self._last_alarm_ns >= self._alarm_period_ns:
             self._last_alarm_ns = now
-            statuses = self.core.statuses(now)
-            arr = diagnostic_array(now, [diagnostic_status(w, f) for w, f in statuses])
-            self._pub_alarms.publish(arr)
-            self.recorder.record(self._pub_alarms.topic_name, arr, now)
-            self._publish_diagnostics(now, statuses, now)
+            self._publish_statuses(now, self.core.statuses(now), now)
 
     def _on_set_parameters(self, changes: list[Parameter]) -> SetParametersResult:
         flat = {p.name: p.value for p in changes}

@@ -190,6 +190,7 @@ def run_rate(
         "received": len(lat) / max(len(sent), 1),
         "p50_ms": float(np.percentile(lat, 50)) if lat.size else float("nan"),
         "p99_ms": float(np.percentile(lat, 99)) if lat.size else float("nan"),
+        "max_ms": float(lat.max()) if lat.size else float("nan"),
         "cpu_share": cpu / wall,
         "publisher_cpu_share": own / wall,  # this script's own publishing (same 2 cores)
     }
@@ -231,7 +232,7 @@ def main() -> int:
             best = rate if keeps_up else best
             print(
                 f"{rate:6.0f} Hz x 6 wheelsets: latency p50 {r['p50_ms']:.2f} ms, "
-                f"p99 {r['p99_ms']:.2f} ms, node CPU {100 * r['cpu_share']:.1f} % of one core, "
+                f"p99 {r['p99_ms']:.2f} ms, max {r['max_ms']:.1f} ms, node CPU {100 * r['cpu_share']:.1f} % of one core, "
                 f"{100 * r['received']:.1f} % of samples out{'' if keeps_up else '  (falls behind)'}; "
                 f"publisher CPU {100 * r['publisher_cpu_share']:.0f} %",
                 flush=True,

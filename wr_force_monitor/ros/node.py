@@ -9,6 +9,7 @@ can change at run time. See docs/ros-node.md.
 
 from __future__ import annotations
 
+import gc
 import sys
 import time
 from collections.abc import Callable, Mapping, Sequence
@@ -386,6 +387,10 @@ def run(
         node = MonitorNode(parameter_overrides=params or None)
         ex = make_executor(executor)
         ex.add_node(node)
+        # Everything built so far lives as long as the node: out of the garbage
+        # collector's sight, so that its collections stay short while spinning.
+        gc.collect()
+        gc.freeze()
         # Spin in slices of 0.2 s (a future that never completes): back here soon after
         # SIGINT/SIGTERM's shutdown. Not spin_once: the EventsExecutor returns from it after
         # every callback, and the Python loop and ok() per message cost about a tenth of

@@ -26,12 +26,10 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import numpy.typing as npt
 
-from wr_force_monitor.bag.cdr_size import trim_serialization
 from wr_force_monitor.bag.qos import ALARM_QOS, DEFAULT_QOS
 from wr_force_monitor.bag.writer import BagWriter
 from wr_force_monitor.config.params import MonitorParams
@@ -40,14 +38,13 @@ from wr_force_monitor.core.safety import STALE
 from wr_force_monitor.offline.inputs import Recording, load_recording
 from wr_force_monitor.offline.run import estimate_recording
 from wr_force_monitor.ros.cdr import FixedLayout, joint_state_layout, wrench_stamped_layout
+from wr_force_monitor.ros.diagnostics_cdr import DiagnosticArrayEncoder
 from wr_force_monitor.ros.messages import (
     FIELD_INDEX,
     NODE_NAMESPACE,
     SAFETY_FIELDS,
     alarms_topic,
     contact_frame,
-    diagnostic_array,
-    diagnostic_status,
     safety_columns,
     safety_topic,
     stale_fields,
@@ -169,12 +166,6 @@ def _wheelset_blocks(
     return blocks
 
 
-def _serialized(msg: Any) -> bytes:
-    from rclpy.serialization import serialize_message
-
-    return trim_serialization(serialize_message(msg), msg)
-
-
 def replay_recording(
     rec: Recording,
     estimates: dict[str, WheelsetEstimate],
@@ -186,8 +177,8 @@ def replay_recording(
 ) -> ReplaySummary:
     """Write the node's outputs for an already estimated recording."""
     blocks: list[_Block] = []
-    alarms: list[tuple[int, Any]] = []  # (stamp, DiagnosticArray) on the alarms topic
-    diagnostics: list[tuple[int, Any]] = []  # the same statuses for /diagnostics
+    # (stamp, statuses) of the alarms topic; /diagnostics gets the same statuses
+    alarms: list[tuple[int, StatusList]] = []
     published: dict[str, npt.NDArray[np.int64]] = {}
     published_columns: dict[str, npt.NDArray[np.float64]] = {}
     samples: dict[str, int] = {}
@@ -214,9 +205,7 @@ def replay_recording(
             else:
                 vmap = dict(zip(SAFETY_FIELDS, columns[i].tolist(), strict=True))
                 fields = status_fields(wid, vmap, safety, t)
-            alarms.append((t, diagnostic_array(t, [diagnostic_status(wid, fields)])))
-            named = diagnostic_status(wid, fields, status_name(wid))
-            diagnostics.append((t, diagnostic_array(t, [named])))
+            alarms.append((t, [(wid, fields)]))
         if stamps_all.size:
             lo, hi = int(stamps_all[0]), int(stamps_all[-1])
             first = lo if first is None else min(first, lo)
@@ -227,13 +216,17 @@ def replay_recording(
         else []
     )
     for t, statuses in periodic:
-        alarms.append((t, diagnostic_array(t, [diagnostic_status(w, f) for w, f in statuses])))
-        named = [diagnostic_status(w, f, status_name(w)) for w, f in statuses]
-        diagnostics.append((t, diagnostic_array(t, named)))
+        alarms.append((t, statuses))
     # extra messages (alarms, diagnostics): (stamp, topic index, serialized) in stamp order
     alarm_k, diag_k = len(blocks), len(blocks) + 1
-    extras = [(t, alarm_k, _serialized(m)) for t, m in alarms]
-    extras += [(t, diag_k, _serialized(m)) for t, m in diagnostics]
+    # the same bytes on both topics (replay's /diagnostics carries the alarm statuses)
+    encoder = DiagnosticArrayEncoder()
+    extras = []
+    for t, items in alarms:
+        data = encoder.encode(
+            t, [(lv, status_name(w), msg, w, keys) for w, (lv, msg, keys) in items]
+        )
+        extras += [(t, alarm_k, data), (t, diag_k, data)]
     extras.sort(key=lambda x: (x[0], x[1]))
     total = sum(len(b.stamp_ns) for b in blocks) + len(extras)
     # merge every topic by stamp (stable: wrench left, right, safety of one sample in order)

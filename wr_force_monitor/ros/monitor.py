@@ -14,6 +14,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
+from functools import partial
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -43,6 +44,8 @@ from wr_force_monitor.ros.validation import (
 
 StatusFields = tuple[int, str, list[tuple[str, str]]]
 RawHandler = Callable[[bytes, int], "list[SampleResult] | None"]
+#: A wheelset and the matcher method one topic's samples go to (sample, receive time).
+Feed = tuple["_WheelsetState", Callable[[Any, int], list[MatchedSample]]]
 
 
 class TopicKind(Enum):
@@ -107,6 +110,7 @@ class MonitorCore:
     wheelsets: dict[str, _WheelsetState] = field(init=False)
     _last_receive: dict[str, int] = field(init=False, default_factory=dict)
     _raw: dict[str, RawHandler] = field(init=False)
+    _feeds: dict[str, list[Feed]] = field(init=False)
 
     def __post_init__(self) -> None:
         p = self.params
@@ -142,6 +146,7 @@ class MonitorCore:
             )
         self.routes = {t: Route(t, kinds[t], tuple(v)) for t, v in targets.items()}
         self.checks = {t: TopicCheck(t) for t in self.routes}
+        self._feeds = {t: self._feeds_of(r) for t, r in self.routes.items()}
         self._raw = {t: self._raw_handler(r) for t, r in self.routes.items()}
 
     # -- inputs --------------------------------------------------------------
@@ -150,109 +155,84 @@ class MonitorCore:
         route = self.routes[topic]
         check = self.checks[topic]
         self._last_receive[topic] = now_ns
-        out: list[SampleResult] = []
+        sample: Any
         if route.kind is TopicKind.DEFLECTION:
-            d = deflection_sample(msg, check)
-            if d is None:
-                return out
-            for wid, _ in route.targets:
-                st = self.wheelsets[wid]
-                out += self._run(st, st.matcher.add_deflection(d, now_ns), now_ns)
+            sample = deflection_sample(msg, check)
         elif route.kind is TopicKind.SPEED:
-            sp = speed_sample(msg, check)
-            if sp is None:
-                return out
-            for wid, _ in route.targets:
-                st = self.wheelsets[wid]
-                out += self._run(st, st.matcher.add_speed(sp, now_ns), now_ns)
+            sample = speed_sample(msg, check)
         else:
             bogie = route.kind is TopicKind.BOGIE_IMU
-            imu = imu_sample(msg, check, use_force=not bogie, use_yaw=bogie)
-            if imu is None:
-                return out
-            for wid, slot in route.targets:
-                st = self.wheelsets[wid]
-                out += self._run(st, st.matcher.add_imu(slot, imu, now_ns), now_ns)
-        return out
+            sample = imu_sample(msg, check, use_force=not bogie, use_yaw=bogie)
+        return [] if sample is None else self._deliver(self._feeds[topic], sample, now_ns)
 
     def on_raw(self, topic: str, data: bytes, now_ns: int) -> list[SampleResult] | None:
         """Like :meth:`on_message` on the serialized message; None if it needs rclpy."""
         return self._raw[topic](data, now_ns)
 
+    def _feeds_of(self, route: Route) -> list[Feed]:
+        """The target wheelsets of a topic with the matcher method its samples go to."""
+        feeds: list[Feed] = []
+        for wid, slot in route.targets:
+            st = self.wheelsets[wid]
+            m = st.matcher
+            if route.kind is TopicKind.DEFLECTION:
+                feeds.append((st, m.add_deflection))
+            elif route.kind is TopicKind.SPEED:
+                feeds.append((st, m.add_speed))
+            else:
+                feeds.append((st, partial(m.add_imu, slot)))
+        return feeds
+
+    def _deliver(self, feeds: list[Feed], sample: Any, now_ns: int) -> list[SampleResult]:
+        """Hand one accepted sample to its wheelsets; run those whose matcher released some."""
+        out: list[SampleResult] = []
+        for st, add in feeds:
+            matched = add(sample, now_ns)
+            if matched:
+                out += self._run(st, matched, now_ns)
+        return out
+
     def _raw_handler(self, route: Route) -> RawHandler:
         """:meth:`on_raw` of one topic.
 
         Hot path (every input message): the reader, the check and the target
-        wheelsets' matcher methods are resolved here once, and a wheelset is only
-        run when its matcher released samples.
+        wheelsets' matcher methods are resolved here once.
         """
-        topic, check, last_receive, run = (
-            route.topic,
-            self.checks[route.topic],
-            self._last_receive,
-            self._run,
-        )
-        states = [self.wheelsets[wid] for wid, _ in route.targets]
-
+        topic, check, last_receive = route.topic, self.checks[route.topic], self._last_receive
+        feeds, deliver = self._feeds[topic], self._deliver
+        read: Callable[[bytes], Any]
+        accept: Callable[[Any], Any]  # values read -> validated sample, or None (counted)
         if route.kind is TopicKind.DEFLECTION:
             read = JointStateReader().read
-            adds_d = [(st, st.matcher.add_deflection) for st in states]
 
-            def on_deflection(data: bytes, now_ns: int) -> list[SampleResult] | None:
-                js = read(data)
-                if js is None:
-                    return None
-                last_receive[topic] = now_ns
-                d = deflection_from_values(js[0], js[1], js[2], js[3], check)
-                out: list[SampleResult] = []
-                if d is not None:
-                    for st, add in adds_d:
-                        matched = add(d, now_ns)
-                        if matched:
-                            out += run(st, matched, now_ns)
-                return out
+            def accept(js: Any) -> Any:
+                return deflection_from_values(js[0], js[1], js[2], js[3], check)
 
-            return on_deflection
-        if route.kind is TopicKind.SPEED:
-            adds_s = [(st, st.matcher.add_speed) for st in states]
+        elif route.kind is TopicKind.SPEED:
+            read = twist_speed
 
-            def on_speed(data: bytes, now_ns: int) -> list[SampleResult] | None:
-                tw = twist_speed(data)
-                if tw is None:
-                    return None
-                last_receive[topic] = now_ns
-                sp = speed_from_values(tw[0], tw[1], check)
-                out: list[SampleResult] = []
-                if sp is not None:
-                    for st, add in adds_s:
-                        matched = add(sp, now_ns)
-                        if matched:
-                            out += run(st, matched, now_ns)
-                return out
+            def accept(tw: Any) -> Any:
+                return speed_from_values(tw[0], tw[1], check)
 
-            return on_speed
-        bogie = route.kind is TopicKind.BOGIE_IMU
-        adds_i = [
-            (st, slot, st.matcher.add_imu)
-            for st, (_, slot) in zip(states, route.targets, strict=True)
-        ]
+        else:
+            read = imu_values
+            bogie = route.kind is TopicKind.BOGIE_IMU
 
-        def on_imu(data: bytes, now_ns: int) -> list[SampleResult] | None:
-            iv = imu_values(data)
-            if iv is None:
+            def accept(iv: Any) -> Any:
+                t, fx, fy, fz, yaw = iv
+                return imu_from_values(
+                    t, fx, fy, fz, yaw, check, use_force=not bogie, use_yaw=bogie
+                )
+
+        def on_raw(data: bytes, now_ns: int) -> list[SampleResult] | None:
+            values = read(data)
+            if values is None:
                 return None
             last_receive[topic] = now_ns
-            t, fx, fy, fz, yaw = iv
-            imu = imu_from_values(t, fx, fy, fz, yaw, check, use_force=not bogie, use_yaw=bogie)
-            out: list[SampleResult] = []
-            if imu is not None:
-                for st, slot, add in adds_i:
-                    matched = add(slot, imu, now_ns)
-                    if matched:
-                        out += run(st, matched, now_ns)
-            return out
+            sample = accept(values)
+            return [] if sample is None else deliver(feeds, sample, now_ns)
 
-        return on_imu
+        return on_raw
 
     def _run(
         self, st: _WheelsetState, matched: list[MatchedSample], now_ns: int

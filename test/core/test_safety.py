@@ -14,10 +14,10 @@ from wr_force_monitor.core.safety import (
     ERROR,
     OK,
     WARN,
+    FiveSlidingMeans,
     SafetyInputs,
     SafetyParams,
     SafetyStream,
-    SlidingMeanDistance,
     assess,
     derailment_quotients,
     duration_true_s,
@@ -83,9 +83,15 @@ def test_sliding_mean_stream_equals_batch_bitwise(rows) -> None:  # type: ignore
     vals = np.array([np.nan if bad else v for v, _, bad in rows])
     dist = np.cumsum([d for _, d, _ in rows])
     batch = sliding_mean_distance(vals, dist, 2.0)
-    sm = SlidingMeanDistance(2.0)
-    stream = np.array([sm.push(float(v), float(s)) for v, s in zip(vals, dist, strict=True)])
-    np.testing.assert_array_equal(stream, batch)
+    # each channel on its own signal: the values, negated, halved, shifted, squared
+    signals = (vals, -vals, 0.5 * vals, vals + 1.0, vals * vals)
+    sm = FiveSlidingMeans(2.0)
+    stream = np.array(
+        [sm.push(float(s), *(float(x[i]) for x in signals)) for i, s in enumerate(dist)]
+    )
+    np.testing.assert_array_equal(stream[:, 0], batch)
+    for k, x in enumerate(signals):
+        np.testing.assert_array_equal(stream[:, k], sliding_mean_distance(x, dist, 2.0))
 
 
 def test_hysteresis_latch() -> None:

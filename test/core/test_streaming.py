@@ -21,12 +21,12 @@ from wr_force_monitor.core.estimator import (
     estimate_wheelset,
 )
 from wr_force_monitor.core.safety import (
+    FiveSlidingMeans,
     SafetyInputs,
     SafetyParams,
     SafetyResult,
     SafetySample,
     SafetyStream,
-    SlidingMeanDistance,
     assess,
     wheelset_limits,
 )
@@ -129,18 +129,19 @@ def _growth_bytes(push: object, n_before: int, n_after: int) -> int:
 def test_windows_do_not_grow_at_standstill() -> None:
     # standing for 30 000 samples (5 min at 100 Hz): every sample stays inside the window,
     # which used to keep one history entry per sample (~3 MB here, without bound)
-    sm = SlidingMeanDistance(2.0)
-    assert _growth_bytes(lambda i: sm.push(0.1 * (i % 7), 12.5), 1000, 31000) < 20_000
-    assert sm.push(0.1, 12.5) == pytest.approx(0.3, rel=1e-3)  # the mean still covers them all
+    sm = FiveSlidingMeans(2.0)
+    assert _growth_bytes(lambda i: sm.push(12.5, *[0.1 * (i % 7)] * 5), 1000, 31000) < 20_000
+    means = sm.push(12.5, *[0.1] * 5)
+    assert means[0] == pytest.approx(0.3, rel=1e-3)  # the mean still covers them all
     ss = SafetyStream(LIMITS, LIMITS_PARAMS)
     row = (0.0, 12.5, 0.0, 0.0, 100.0, 50.0, -50.0, 29000.0, 27000.0, True)
     assert _growth_bytes(lambda i: ss.push(*row), 1000, 31000) < 20_000
 
 
 def test_windows_do_not_grow_while_moving() -> None:
-    sm = SlidingMeanDistance(2.0)
+    sm = FiveSlidingMeans(2.0)
     # 0.05 m per sample: 40 samples per window; history is trimmed in blocks of 4096
-    assert _growth_bytes(lambda i: sm.push(1.0, 0.05 * i), 10_000, 60_000) < 1_000_000
+    assert _growth_bytes(lambda i: sm.push(0.05 * i, *[1.0] * 5), 10_000, 60_000) < 1_000_000
 
 
 def test_samples_carry_the_batch_field_names_and_are_immutable() -> None:

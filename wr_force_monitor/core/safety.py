@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, NamedTuple
+from typing import NamedTuple
 
 import numpy as np
 import numpy.typing as npt
@@ -129,7 +129,7 @@ def sliding_mean_distance(
     """Mean over each trailing window (s_i - L, s_i] in distance; NaN samples are skipped.
 
     Running sums are accumulated in sample order (``np.cumsum``), the same
-    order :class:`SlidingMeanDistance` uses, so batch and stream agree bitwise.
+    order :class:`FiveSlidingMeans` uses, so batch and stream agree bitwise.
     ``starts`` (from :func:`window_starts`) saves the search when several
     signals share one distance axis.
     """
@@ -143,8 +143,21 @@ def sliding_mean_distance(
         return np.where(n > 0, (csum[1:] - csum[start]) / n, np.nan)
 
 
-class SlidingMeanDistance:
-    """Streaming form of :func:`sliding_mean_distance` (bitwise equal).
+#: Entries before the window are dropped in blocks of this many (amortised cost).
+_TRIM_AFTER = 4096
+
+
+_NAN5 = (math.nan, math.nan, math.nan, math.nan, math.nan)
+
+
+class FiveSlidingMeans:
+    """Streaming form of :func:`sliding_mean_distance` for five signals on one
+    distance axis (bitwise equal to it, channel by channel): the five means of
+    :class:`SafetyStream`.
+
+    One history of distances and one window-start search serve all five; the
+    per-sample cost of the live node is dominated by Python overhead, so the
+    five channels are written out instead of looped over.
 
     History is kept per *distinct* distance: consecutive samples at one
     distance (standstill) enter and leave the window together, so they share
@@ -153,51 +166,78 @@ class SlidingMeanDistance:
     stands still for hours.
     """
 
-    __slots__ = ("_before", "_count", "_dist", "_start", "_sum", "window_m")
+    __slots__ = ("_before", "_dist", "_start", "_totals", "window_m")
 
     def __init__(self, window_m: float) -> None:
         self.window_m = window_m
         self._dist: list[float] = []  # distinct distances, in arrival order
-        self._before: list[tuple[float, int]] = []  # (sum, count) before each entry
-        self._sum = 0.0  # running sum of the finite values (np.cumsum's order)
-        self._count = 0
-        self._start = 0  # first entry inside the window
+        # running (sum0..sum4, count0..count4); before[i]: the totals before entry i
+        self._totals: tuple[float, float, float, float, float, int, int, int, int, int] = (
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0,
+            0,
+            0,
+            0,
+            0,
+        )
+        self._before: list[tuple[float, float, float, float, float, int, int, int, int, int]] = []
+        self._start = 0
 
-    def push(self, value: float, distance_m: float) -> float:
-        dist = self._dist
+    def push(
+        self, distance_m: float, x0: float, x1: float, x2: float, x3: float, x4: float
+    ) -> tuple[float, float, float, float, float]:
+        dist, totals = self._dist, self._totals
         if not dist or distance_m != dist[-1]:
             dist.append(distance_m)
-            self._before.append((self._sum, self._count))
+            self._before.append(totals)  # tuples are immutable: no copy needed
+        s0, s1, s2, s3, s4, n0, n1, n2, n3, n4 = totals
         # Skipping the 0.0 np.cumsum adds for a NaN is bitwise the same: a sum
         # that starts at +0.0 never becomes -0.0, and x + 0.0 == x otherwise.
-        if math.isfinite(value):
-            self._sum += value
-            self._count += 1
+        isfinite = math.isfinite
+        if isfinite(x0):
+            s0 += x0
+            n0 += 1
+        if isfinite(x1):
+            s1 += x1
+            n1 += 1
+        if isfinite(x2):
+            s2 += x2
+            n2 += 1
+        if isfinite(x3):
+            s3 += x3
+            n3 += 1
+        if isfinite(x4):
+            s4 += x4
+            n4 += 1
+        self._totals = (s0, s1, s2, s3, s4, n0, n1, n2, n3, n4)
         lower = distance_m - self.window_m
         start, n = self._start, len(dist)
         while start < n and dist[start] <= lower:
             start += 1
         self._start = start
         if start == n:  # only with a window of length <= 0: nothing inside
-            return math.nan
-        s0, n0 = self._before[start]
-        k = self._count - n0
-        mean = (self._sum - s0) / k if k > 0 else math.nan
+            return _NAN5
+        b0, b1, b2, b3, b4, c0, c1, c2, c3, c4 = self._before[start]
+        nan = math.nan
+        k0, k1, k2, k3, k4 = n0 - c0, n1 - c1, n2 - c2, n3 - c3, n4 - c4
+        means = (
+            (s0 - b0) / k0 if k0 > 0 else nan,
+            (s1 - b1) / k1 if k1 > 0 else nan,
+            (s2 - b2) / k2 if k2 > 0 else nan,
+            (s3 - b3) / k3 if k3 > 0 else nan,
+            (s4 - b4) / k4 if k4 > 0 else nan,
+        )
         if start > _TRIM_AFTER:
-            _drop_front(start, dist, self._before)
+            # Drop history before the window so memory stays bounded on long runs; the
+            # running sums keep their absolute values (no re-basing) for bitwise equality.
+            del dist[:start]
+            del self._before[:start]
             self._start = 0
-        return mean
-
-
-#: Entries before the window are dropped in blocks of this many (amortised cost).
-_TRIM_AFTER = 4096
-
-
-def _drop_front(k: int, *histories: list[Any]) -> None:
-    # Drop history before the window so memory stays bounded on long runs.
-    # The running sums keep their absolute values (no re-basing) for bitwise equality.
-    for h in histories:
-        del h[:k]
+        return means
 
 
 def hysteresis_state(
@@ -427,87 +467,6 @@ class SafetySample(NamedTuple):
     worst: int
 
 
-_NAN5 = (math.nan, math.nan, math.nan, math.nan, math.nan)
-
-
-class _FiveSlidingMeans:
-    """The five sliding means of :class:`SafetyStream` over one distance axis.
-
-    Equal to five :class:`SlidingMeanDistance` (bitwise) but with one history
-    of distances and one window-start search for all five: the per-sample cost
-    of the live node is dominated by Python overhead, so the five channels are
-    written out instead of looped over.
-    """
-
-    __slots__ = ("_before", "_dist", "_start", "_totals", "window_m")
-
-    def __init__(self, window_m: float) -> None:
-        self.window_m = window_m
-        self._dist: list[float] = []  # distinct distances (see SlidingMeanDistance)
-        # running (sum0..sum4, count0..count4); before[i]: the totals before entry i
-        self._totals: tuple[float, float, float, float, float, int, int, int, int, int] = (
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0.0,
-            0,
-            0,
-            0,
-            0,
-            0,
-        )
-        self._before: list[tuple[float, float, float, float, float, int, int, int, int, int]] = []
-        self._start = 0
-
-    def push(
-        self, distance_m: float, x0: float, x1: float, x2: float, x3: float, x4: float
-    ) -> tuple[float, float, float, float, float]:
-        dist, totals = self._dist, self._totals
-        if not dist or distance_m != dist[-1]:
-            dist.append(distance_m)
-            self._before.append(totals)  # tuples are immutable: no copy needed
-        s0, s1, s2, s3, s4, n0, n1, n2, n3, n4 = totals
-        isfinite = math.isfinite
-        if isfinite(x0):
-            s0 += x0
-            n0 += 1
-        if isfinite(x1):
-            s1 += x1
-            n1 += 1
-        if isfinite(x2):
-            s2 += x2
-            n2 += 1
-        if isfinite(x3):
-            s3 += x3
-            n3 += 1
-        if isfinite(x4):
-            s4 += x4
-            n4 += 1
-        self._totals = (s0, s1, s2, s3, s4, n0, n1, n2, n3, n4)
-        lower = distance_m - self.window_m
-        start, n = self._start, len(dist)
-        while start < n and dist[start] <= lower:
-            start += 1
-        self._start = start
-        if start == n:  # only with a window of length <= 0: nothing inside
-            return _NAN5
-        b0, b1, b2, b3, b4, c0, c1, c2, c3, c4 = self._before[start]
-        nan = math.nan
-        k0, k1, k2, k3, k4 = n0 - c0, n1 - c1, n2 - c2, n3 - c3, n4 - c4
-        means = (
-            (s0 - b0) / k0 if k0 > 0 else nan,
-            (s1 - b1) / k1 if k1 > 0 else nan,
-            (s2 - b2) / k2 if k2 > 0 else nan,
-            (s3 - b3) / k3 if k3 > 0 else nan,
-            (s4 - b4) / k4 if k4 > 0 else nan,
-        )
-        if start > _TRIM_AFTER:
-            _drop_front(start, dist, self._before)
-            self._start = 0
-        return means
-
-
 #: Columns of :data:`CRITERIA` judged by a ratio with a WARN and an ERROR latch.
 _RATIO_CRITERIA = (0, 1, 4, 5, 6)
 _ALL_OK = (OK,) * len(CRITERIA)
@@ -552,7 +511,7 @@ class SafetyStream:
         self.set_limits(limits, params)
 
     def _restart(self, window_m: float) -> None:
-        self._means = _FiveSlidingMeans(window_m)
+        self._means = FiveSlidingMeans(window_m)
         self._warn = [False] * len(CRITERIA)  # latches of hysteresis_state
         self._err = [False] * len(CRITERIA)
         self._climb_start_L: float | None = None

@@ -123,10 +123,10 @@ def _names(data: bytes, pos: int) -> tuple[list[str], int] | None:
     return names, pos
 
 
-def joint_state_values(
+def _joint_state(
     data: bytes,
-) -> tuple[int, list[str], list[float], list[float]] | None:
-    """(stamp_ns, names, positions, velocities) of a sensor_msgs/JointState."""
+) -> tuple[int, list[str], int, tuple[tuple[float, ...], tuple[float, ...], int]] | None:
+    """(stamp_ns, names, body offset after the names, (positions, velocities, n_efforts))."""
     h = _header(data)
     if h is None:
         return None
@@ -134,10 +134,21 @@ def joint_state_values(
     got = _names(data, pos)
     if got is None:
         return None
-    names, pos = got
-    values = _effort_too(data, pos)
+    names, after = got
+    values = _effort_too(data, after)
     if values is None:
         return None
+    return stamp, names, after, values
+
+
+def joint_state_values(
+    data: bytes,
+) -> tuple[int, list[str], list[float], list[float]] | None:
+    """(stamp_ns, names, positions, velocities) of a sensor_msgs/JointState."""
+    got = _joint_state(data)
+    if got is None:
+        return None
+    stamp, names, _, values = got
     return stamp, names, list(values[0]), list(values[1])
 
 
@@ -205,20 +216,14 @@ class JointStateReader:
             if values is None:
                 return None
             return stamp, self._names, values[0], values[1]
-        h = _header(data)
-        if h is None:
+        parsed = _joint_state(data)
+        if parsed is None:
             return None
-        stamp, pos = h
-        got = _names(data, pos)
-        if got is None:
-            return None
-        names, after = got
-        values = self._read_values(data, after)
-        if values is None:
-            return None
+        stamp, names, after, got = parsed
+        self._keep_values_layout(after, got)
         self._layout = data[BODY + 8 : BODY + after]
         self._names, self._after_names = tuple(names), after
-        return stamp, self._names, values[0], values[1]
+        return stamp, self._names, got[0], got[1]
 
     def _read_values(
         self, data: bytes, after: int
@@ -227,12 +232,17 @@ class JointStateReader:
         got = _effort_too(data, after)
         if got is None:
             return None
+        self._keep_values_layout(after, got)
+        return got[0], got[1]
+
+    def _keep_values_layout(
+        self, after: int, got: tuple[tuple[float, ...], tuple[float, ...], int]
+    ) -> None:
         position, velocity, n_effort = got
         counts = (len(position), len(velocity), n_effort)
         if counts != self._counts or after != self._after_names:
             self._values, self._i_pos, self._i_vel = _values_layout(after, counts)
             self._counts = counts
-        return position, velocity
 
 
 def _effort_too(data: bytes, pos: int) -> tuple[tuple[float, ...], tuple[float, ...], int] | None:

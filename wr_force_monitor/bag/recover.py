@@ -19,8 +19,8 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wr_force_monitor.bag.errors import BagError
-from wr_force_monitor.bag.reader import ROSBAG2_RECORD, BagReader
-from wr_force_monitor.bag.rosbag2_metadata import METADATA_FILE, write_rosbag2_metadata
+from wr_force_monitor.bag.reader import BagReader
+from wr_force_monitor.bag.rosbag2_metadata import write_rosbag2_metadata
 from wr_force_monitor.bag.writer import BagWriter
 
 Progress = Callable[[int, int], None]  # (messages copied, messages to copy)
@@ -124,8 +124,6 @@ def recover_bag(
 
 
 __all__ = [
-    "METADATA_FILE",
-    "ROSBAG2_RECORD",
     "RecoveredFile",
     "RecoverySummary",
     "copy_recording",

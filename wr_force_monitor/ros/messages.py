@@ -355,6 +355,16 @@ def status_name(wheelset_id: str) -> str:
     return f"wr_force_monitor: {wheelset_id}"
 
 
+def status_record(
+    wheelset_id: str, fields: tuple[int, str, list[tuple[str, str]]], name: str | None = None
+) -> tuple[int, str, str, str, list[tuple[str, str]]]:
+    """A DiagnosticStatus as :class:`~wr_force_monitor.ros.diagnostics_cdr.DiagnosticArrayEncoder`
+    takes it: (level, name - ``wr_force_monitor: <ws>`` unless given -, message,
+    hardware_id = the wheelset, key values)."""
+    level, message, keys = fields
+    return level, name or status_name(wheelset_id), message, wheelset_id, keys
+
+
 # -- rclpy message builders ---------------------------------------------------------
 def set_stamp(header: Any, stamp_ns: int) -> None:
     header.stamp.sec = stamp_ns // 1_000_000_000
@@ -381,30 +391,6 @@ def safety_msg(stamp_ns: int, wheelset_id: str, values: tuple[float, ...]) -> An
     m.name = list(SAFETY_FIELDS)
     m.position = list(values)
     return m
-
-
-def diagnostic_status(
-    wheelset_id: str, fields: tuple[int, str, list[tuple[str, str]]], name: str | None = None
-) -> Any:
-    from diagnostic_msgs.msg import DiagnosticStatus, KeyValue
-
-    level, message, keys = fields
-    st = DiagnosticStatus()
-    st.level = bytes([level])
-    st.name = name or status_name(wheelset_id)
-    st.hardware_id = wheelset_id
-    st.message = message
-    st.values = [KeyValue(key=k, value=v) for k, v in keys]
-    return st
-
-
-def diagnostic_array(stamp_ns: int, statuses: list[Any]) -> Any:
-    from diagnostic_msgs.msg import DiagnosticArray
-
-    arr = DiagnosticArray()
-    set_stamp(arr.header, stamp_ns)
-    arr.status = statuses
-    return arr
 
 
 __all__ = [

@@ -39,11 +39,11 @@ from wr_force_monitor.bag.writer import Opener
 from wr_force_monitor.config.params import NODE_NAME, MonitorParams
 from wr_force_monitor.errors import ConfigError
 from wr_force_monitor.ros.cdr import FixedLayout, joint_state_layout, wrench_stamped_layout
-from wr_force_monitor.ros.diagnostics_cdr import DiagnosticArrayEncoder
+from wr_force_monitor.ros.diagnostics_cdr import DIAGNOSTIC_ARRAY, DiagnosticArrayEncoder
 from wr_force_monitor.ros.messages import (
     SAFETY_FIELDS,
     contact_frame,
-    status_name,
+    status_record,
     wrench_values,
 )
 from wr_force_monitor.ros.monitor import MonitorCore, SampleResult, StatusFields, TopicKind
@@ -64,7 +64,6 @@ ALARM_QOS_PROFILE = QoSProfile(  # type: ignore[no-untyped-call]
     durability=DurabilityPolicy.TRANSIENT_LOCAL,
 )
 OUTPUT_DEPTH = 10
-DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 #: Inputs: sensor-data QoS (best effort, keep last, volatile) with a deeper queue than
 #: rclpy's qos_profile_sensor_data (5): half a second at 100 Hz rides out a stall of
 #: the process without losing samples.
@@ -302,7 +301,7 @@ class MonitorNode(Node):
     ) -> None:
         # Written straight to CDR (ros/diagnostics_cdr.py): rclpy messages for six statuses
         # cost ~2 ms, which would delay the samples queued behind a periodic alarm.
-        alarms = [(lv, status_name(w), msg, w, keys) for w, (lv, msg, keys) in statuses]
+        alarms = [status_record(w, f) for w, f in statuses]
         data = self._diagnostics_cdr.encode(stamp_ns, alarms)
         self._pub_alarms.publish(data)
         self.recorder.record_serialized(self._alarms_topic, DIAGNOSTIC_ARRAY, data, now, stamp_ns)
@@ -312,11 +311,10 @@ class MonitorNode(Node):
         self, stamp_ns: int, statuses: list[tuple[str, StatusFields]], now: int
     ) -> None:
         diag = [
-            (lv, status_name(w), msg, w, keys + self.core.input_counts(w))
+            status_record(w, (lv, msg, keys + self.core.input_counts(w)))
             for w, (lv, msg, keys) in statuses
         ]
-        lv, msg, keys = self.recorder.status()
-        diag.append((lv, STATUS_NAME, msg, "recorder", keys))
+        diag.append(status_record("recorder", self.recorder.status(), STATUS_NAME))
         data = self._diagnostics_cdr.encode(stamp_ns, diag)
         self._pub_diag.publish(data)
         self.recorder.record_serialized("/diagnostics", DIAGNOSTIC_ARRAY, data, now, stamp_ns)

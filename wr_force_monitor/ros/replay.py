@@ -38,7 +38,7 @@ from wr_force_monitor.core.safety import STALE
 from wr_force_monitor.offline.inputs import Recording, load_recording
 from wr_force_monitor.offline.run import estimate_recording
 from wr_force_monitor.ros.cdr import FixedLayout, joint_state_layout, wrench_stamped_layout
-from wr_force_monitor.ros.diagnostics_cdr import DiagnosticArrayEncoder
+from wr_force_monitor.ros.diagnostics_cdr import DIAGNOSTIC_ARRAY, DiagnosticArrayEncoder
 from wr_force_monitor.ros.messages import (
     FIELD_INDEX,
     NODE_NAMESPACE,
@@ -49,7 +49,7 @@ from wr_force_monitor.ros.messages import (
     safety_topic,
     stale_fields,
     status_fields,
-    status_name,
+    status_record,
     wrench_topic,
 )
 from wr_force_monitor.ros.pipeline import limits_for
@@ -58,7 +58,6 @@ Progress = Callable[[int, int], None]  # (done, total) messages
 #: Output messages handed to BagWriter.write_serialized_batch per call (bounds the memory used).
 BATCH_MESSAGES = 200_000
 DIAGNOSTICS_TOPIC = "/diagnostics"
-DIAGNOSTIC_ARRAY = "diagnostic_msgs/msg/DiagnosticArray"
 
 
 @dataclass(frozen=True)
@@ -223,9 +222,7 @@ def replay_recording(
     encoder = DiagnosticArrayEncoder()
     extras = []
     for t, items in alarms:
-        data = encoder.encode(
-            t, [(lv, status_name(w), msg, w, keys) for w, (lv, msg, keys) in items]
-        )
+        data = encoder.encode(t, [status_record(w, f) for w, f in items])
         extras += [(t, alarm_k, data), (t, diag_k, data)]
     extras.sort(key=lambda x: (x[0], x[1]))
     total = sum(len(b.stamp_ns) for b in blocks) + len(extras)

@@ -2,6 +2,9 @@
 #   make demo   create .venv, install, run the main job on built-in data
 #   make test   create .venv, install, lint + type-check + run the whole test suite (CI)
 #   make test-fast  lint + the tests without the slow and dds markers (the inner loop)
+# and for maintainers:
+#   make calibrated-config   the full demo (cached runs reused), then its calibrated file
+#                            becomes config/ita_tram.yaml, the shipped default
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
 PYTHON ?= python3
@@ -9,7 +12,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: venv demo test test-fast lint typecheck pytest bench clean browser-deps
+.PHONY: venv demo test test-fast lint typecheck pytest bench clean browser-deps calibrated-config
 
 venv: $(STAMP)
 
@@ -22,6 +25,13 @@ $(STAMP): setup.py pyproject.toml
 
 demo: $(STAMP)
 	$(VENV)/bin/wr-force-monitor demo
+
+# After a change of the reference model, the vehicle or the base file (ita_tram_paper.yaml):
+# the coefficients of the shipped file must be those calibrated for the vehicle it describes.
+calibrated-config: $(STAMP)
+	$(VENV)/bin/wr-force-monitor demo --out out/demo
+	cp out/demo/calibrated.yaml config/ita_tram.yaml
+	@echo "config/ita_tram.yaml: calibrated on out/demo's grid runs (commit it with the change)"
 
 LINTED := $(wildcard wr_force_monitor test scripts benchmarks launch)
 

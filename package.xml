@@ -13,23 +13,40 @@
   <maintainer email="maintainers@wr-force-monitor.invalid">wr_force_monitor maintainers</maintainer>
   <license>Apache-2.0</license>
 
+  <!-- Every key below resolves with rosdep (rosdistro's rosdep/*.yaml and jazzy's
+       distribution.yaml); test/ros_package/test_package_xml.py checks them against a
+       pinned copy of those entries and test/data/rosdep/README.md says how to re-pin. -->
+  <!-- ROS 2 (the node, its messages, its parameter service, the launch file) -->
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
+
+  <!-- Python libraries -->
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-tqdm</exec_depend>
   <exec_depend>python3-numba</exec_depend>
-  <exec_depend>python3-filterpy</exec_depend>
-  <exec_depend>python3-zstandard</exec_depend>
-  <exec_depend>python3-lz4</exec_depend>
+  <exec_depend>python3-filterpy-pip</exec_depend>
+  <!-- The Python mcap library and its zstandard and lz4 codecs (used directly) have no
+       rosdep key of their own; this pip key installs mcap, which requires both. -->
+  <exec_depend>mcap-ros2-support</exec_depend>
+  <!-- Optional, pip only (no rosdep key): foxglove-sdk for the dashboard's Foxglove bridge. -->
 
+  <!-- colcon test (pytest with the options of pyproject.toml) -->
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-pytest-timeout</test_depend>
+  <test_depend>python3-pytest-benchmark</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-rosbags-pip</test_depend>
 
   <export>
     <build_type>ament_python</build_type>

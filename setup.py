@@ -75,6 +75,8 @@ setup(
             "selenium>=4.20",  # the dashboard's tests in headless Chromium (Debian's chromium-driver)
             "foxglove-sdk>=0.30",
             "websocket-client>=1.6",  # a Foxglove WebSocket client in the bridge's test
+            "rosdep>=0.25",  # test/packaging: package.xml's keys resolve (pinned rosdistro)
+            "colcon-common-extensions>=0.3",  # .ci/run: colcon build && colcon test
         ],
     },
     zip_safe=True,
@@ -82,7 +84,8 @@ setup(
     maintainer_email="maintainers@wr-force-monitor.invalid",
     description="Onboard wheel-rail contact force estimation (ROS 2 Jazzy).",
     license="Apache-2.0",
-    tests_require=["pytest"],
+    # colcon test runs pytest (not unittest) when pytest is listed here
+    tests_require=["pytest", "pytest-timeout", "pytest-benchmark", "hypothesis", "rosbags"],
     entry_points={
         "console_scripts": [
             "wr-force-monitor = wr_force_monitor.cli.main:main",

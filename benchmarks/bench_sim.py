@@ -22,7 +22,7 @@ os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 from wr_force_monitor.sim.runner import prepare, run_blocks, simulate  # noqa: E402
 from wr_force_monitor.sim.scenario import load_scenario  # noqa: E402
 
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 
 
 def integrate_only(

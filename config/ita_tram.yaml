@@ -1,184 +1,300 @@
-# Istanbul tram (ITA) of Bulduk & Metin 2025, Table 1, in ROS 2 parameter form.
-# One file serves the onboard node (--ros-args --params-file), replay,
-# calibrate, evaluate and the reference model (simulate --vehicle).
-# SI units unless the key names another unit. Values marked "assumed" are not
-# given by the paper; they are plausible for a 35 t, six-wheelset, three-bogie
-# low-floor tram and are what the project's reference model uses.
-wr_force_monitor:
+# Written by `wr-force-monitor demo` (docs/evaluation.md); `make calibrated-config`
+# copies it to config/ita_tram.yaml. Comments on every key: the base file and
+# docs/parameters.md.
+# Base parameters: ita_tram_paper.yaml
+# Calibrated on: grid_R89_V10_h0, grid_R89_V10_h52, grid_R89_V15_h0, grid_R89_V15_h52, grid_R89_V15_h100, grid_R89_V20_h0, grid_R89_V20_h52, grid_R89_V20_h100, grid_R89_V25_h0, grid_R89_V25_h52, grid_R89_V25_h100, grid_R89_V30_h0, grid_R89_V30_h52, grid_R89_V30_h100, grid_R150_V10_h0, grid_R150_V10_h52, grid_R150_V15_h0, grid_R150_V15_h52, grid_R150_V20_h0, grid_R150_V20_h52, grid_R150_V20_h100, grid_R150_V25_h0, grid_R150_V25_h52, grid_R150_V25_h100, grid_R150_V30_h0, grid_R150_V30_h52, grid_R150_V30_h100, grid_R240_V10_h0, grid_R240_V10_h52, grid_R240_V15_h0, grid_R240_V15_h52, grid_R240_V20_h0, grid_R240_V20_h52, grid_R240_V25_h0, grid_R240_V25_h52, grid_R240_V25_h100, grid_R240_V30_h0, grid_R240_V30_h52, grid_R240_V30_h100, grid_R300_V10_h0, grid_R300_V10_h52, grid_R300_V15_h0, grid_R300_V15_h52, grid_R300_V20_h0, grid_R300_V20_h52, grid_R300_V25_h0, grid_R300_V25_h52, grid_R300_V30_h0, grid_R300_V30_h52, grid_R300_V30_h100, grid_T_V10, grid_T_V15, grid_T_V20, grid_T_V25, grid_T_V30
+# Chosen on held-out runs (HO_clean, HO_noise, HO_noise_bias, HO_irregular, OUT_speed, OUT_radius, OUT_cant, OUT_friction): creep, per-wheelset, rich bases
+/**:
   ros__parameters:
+    alarm_period_s: 1.0
+    check_period_s: 0.05
     vehicle:
-      name: "ITA articulated tram (Bulduk & Metin 2025, Table 1)"
-      total_mass_kg: 35000.0              # Table 1
-      wheel_radius_m: 0.35                # Table 1, nominal rolling radius r0
-      contact_spacing_m: 1.5              # Lc; Table 1 lists half of it (0.75 m)
-      rail_centre_distance_m: 1.5         # s0, standard gauge
-      gauge_mm: 1435.0                    # Table 1
-      friction_coefficient: 0.32          # Table 1, dynamic
-      static_friction_coefficient: 0.4    # Table 1
-      flange_angle_deg: 70.0              # assumed (S1002-like flange)
-      bogie_distance_m: 8.6               # Table 1 (centre to centre)
-      wheelset_mass_kg: 1100.0            # assumed
-      primary:                            # per axle box; assumed
-        spring_spacing_m: 2.0             # Ls, lateral distance of the primary springs
-        kz_n_per_m: 1.2e+6
-        cz_n_s_per_m: 8.0e+3
-        ky_n_per_m: 5.0e+6
-        cy_n_s_per_m: 4.0e+3
-        kx_n_per_m: 1.0e+7
-      bogie:
-        half_wheelbase_m: 0.9             # L1, assumed (1.8 m wheelbase)
-        centre_height_above_axle_m: 0.05  # h_t, assumed (low-floor frame)
-      # Wheelsets front to back. position_m: longitudinal position behind the
-      # first wheelset (for track-geometry look-up by distance).
-      wheelset_ids: ["ws1", "ws2", "ws3", "ws4", "ws5", "ws6"]
+      name: ITA articulated tram (Bulduk & Metin 2025, Table 1)
+      total_mass_kg: 35000.0
+      wheel_radius_m: 0.35
+      contact_spacing_m: 1.5
+      rail_centre_distance_m: 1.5
+      gauge_mm: 1435.0
+      friction_coefficient: 0.32
+      static_friction_coefficient: 0.4
+      flange_angle_deg: 70.0
+      bogie_distance_m: 8.6
+      primary: {spring_spacing_m: 2.0, kz_n_per_m: 1200000.0, cz_n_s_per_m: 8000.0, ky_n_per_m: 5000000.0,
+        cy_n_s_per_m: 4000.0, kx_n_per_m: 10000000.0}
+      bogie: {half_wheelbase_m: 0.9, centre_height_above_axle_m: 0.05}
+      wheelset_ids: [ws1, ws2, ws3, ws4, ws5, ws6]
       wheelsets:
-        ws1: {bogie: "bogie1", position_m: 0.0,  static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0}
-        ws2: {bogie: "bogie1", position_m: 1.8,  static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0}
-        ws3: {bogie: "bogie2", position_m: 8.6,  static_spring_load_left_n: 31760.0, static_spring_load_right_n: 31760.0}
-        ws4: {bogie: "bogie2", position_m: 10.4, static_spring_load_left_n: 31760.0, static_spring_load_right_n: 31760.0}
-        ws5: {bogie: "bogie3", position_m: 17.2, static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0}
-        ws6: {bogie: "bogie3", position_m: 19.0, static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0}
-
-    # Input topics, resolved in the node's namespace; {ws} and {bogie} are
-    # replaced by the wheelset and bogie ids above.
-    inputs:
-      axlebox_left_imu_topic: "{ws}/axlebox/left/imu"
-      axlebox_right_imu_topic: "{ws}/axlebox/right/imu"
-      deflection_topic: "{ws}/primary/deflection"
-      bogie_imu_topic: "{bogie}/imu"
-      speed_topic: "speed"
-      stamp_tolerance_s: 0.002        # samples of one stamp are matched within this
-      stale_timeout_s: 0.5            # no complete sample for this long -> STALE
-      deflection_rates: "estimate"    # "estimate" (Kalman filter) or "sensor" (JointState.velocity)
-      nominal_rate_hz: 100.0          # sample rate the Kalman filters are tuned for
-      future_stamp_tolerance_s: 1.0   # a stamp further ahead of the node's clock is refused
-      clock_reset_after_s: 2.0        # stamps behind this long (increasing): sender's clock was reset
-
-    # Physical limits of the input fields: a value beyond one is a bad sample,
-    # dropped before any filter sees it (docs/ros-node.md, "Bad input").
-    plausibility:
-      max_axlebox_acceleration_m_s2: 2000.0  # each axis; ~200 g, twice the peaks at rail joints
-      max_yaw_rate_rad_s: 3.0         # bogie gyro; 8 x a 15 m curve at 20 km/h (0.37 rad/s)
-      max_deflection_m: 0.1           # each joint; 3 x the primary suspension's bump stops
-      max_deflection_rate_m_s: 5.0    # each joint, used with deflection_rates "sensor"
-      max_speed_m_s: 45.0             # 162 km/h, twice a tram's top speed
-
-    # Curvature and cant at each wheelset.
-    track:
-      source: "estimate"              # "estimate" (yaw rate / speed, lateral specific force) or "file"
-      file: ""                        # CSV: chainage_m, curvature_1_per_m, cant_m (for source "file")
-      start_chainage_m: 0.0           # chainage of the first wheelset at the first sample
-      curvature_noise_1_per_m: 5.0e-4 # Kalman tuning: noise of one yaw rate / speed sample
-      curvature_change_1_per_m2: 5.0e-4  # Kalman tuning: curvature change per metre (clothoid to R 89 m over 20 m: 5.6e-4)
-      min_speed_m_s: 1.0              # below this, curvature is held (yaw rate / speed ill-posed)
-
-    # Surrogate corrections (docs/physics.md section 5). Basis terms are named; the
-    # paper's units are used inside the basis: V [km/h], R [m], d [mm].
-    # Published values (paper Eqs. 25-26; signs restored as docs/coefficients.md
-    # explains) belong to the paper's SIMPACK model; `calibrate` replaces them.
+        ws1: {bogie: bogie1, position_m: 0.0, static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0,
+          mass_kg: 1100.0}
+        ws2: {bogie: bogie1, position_m: 1.8, static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0,
+          mass_kg: 1100.0}
+        ws3: {bogie: bogie2, position_m: 8.6, static_spring_load_left_n: 31760.0, static_spring_load_right_n: 31760.0,
+          mass_kg: 1100.0}
+        ws4: {bogie: bogie2, position_m: 10.4, static_spring_load_left_n: 31760.0, static_spring_load_right_n: 31760.0,
+          mass_kg: 1100.0}
+        ws5: {bogie: bogie3, position_m: 17.2, static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0,
+          mass_kg: 1100.0}
+        ws6: {bogie: bogie3, position_m: 19.0, static_spring_load_left_n: 18946.0, static_spring_load_right_n: 18946.0,
+          mass_kg: 1100.0}
+      wheelset_mass_kg: 1100.0
+    inputs: {axlebox_left_imu_topic: '{ws}/axlebox/left/imu', axlebox_right_imu_topic: '{ws}/axlebox/right/imu',
+      deflection_topic: '{ws}/primary/deflection', bogie_imu_topic: '{bogie}/imu', speed_topic: speed,
+      stamp_tolerance_s: 0.002, stale_timeout_s: 0.5, deflection_rates: estimate, nominal_rate_hz: 100.0}
+    track: {source: estimate, file: '', start_chainage_m: 0.0, curvature_noise_1_per_m: 0.0005, curvature_change_1_per_m2: 0.0005,
+      min_speed_m_s: 1.0}
     corrections:
       enabled: true
-      full_weight_radius_m: 1000.0    # curvature weight w = clip(|kappa| * this, 0, 1)
+      full_weight_radius_m: 1000.0
       lateral:
-        basis: ["V2", "V2_over_R", "d"]
-        coefficients: [0.1525, 3.4749e-4, -5.7190]
+        basis: [V2, V2_over_R, d, inv_R]
+        coefficients: [0.005982889828144958, -0.8831499160806885, 0.005413888018261781, 459.7077287996732]
       vertical_outer:
-        basis: ["V", "V_over_R", "d"]
-        coefficients: [64.5715, 0.1062, -6.533]
+        basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+        coefficients: [781.2656933091093, 0.008070229990127945, 529.3926469170515, 0.25803785743005825,
+          -71073.9865919189, -0.20872920245493598, 0.021339203641993373]
       vertical_inner:
-        basis: ["V", "V_over_R", "d"]
-        coefficients: [-64.5715, -0.1062, 6.533]
-
-    # Split of H into outer and inner wheel (docs/physics.md section 6).
+        basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+        coefficients: [-787.7397641936059, 0.23069807544781856, -554.2715228267546, -0.3485606064102022,
+          71475.4910072375, 0.2114667841568809, -0.01841839760976043]
+      per_wheelset:
+        ws1:
+          lateral:
+            basis: [V2, V2_over_R, d, inv_R]
+            coefficients: [0.009574347029307113, -1.0464199089289472, -0.02111136317221105, 1109.3968060975149]
+          vertical_outer:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [883.5688607203712, 0.10992225600014735, 415.6014547092782, 0.2740070130856624,
+              5807.466843295986, -0.40479581430741884, 0.016001594198232508]
+          vertical_inner:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [-887.8270616987165, 0.16354785729169713, -447.8559322187737, -0.2788773056597767,
+              -5390.337532463537, 0.4048046956312846, -0.016184309628439263]
+        ws2:
+          lateral:
+            basis: [V2, V2_over_R, d, inv_R]
+            coefficients: [0.004024802523214026, -1.42020775525113, 0.06896362967629592, 505.3807502156338]
+          vertical_outer:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [305.4088598900974, 0.4302633442426246, 265.1676954945732, 1.6658984053879666,
+              -117549.76635729085, 0.27219682146053015, -0.027350766164269992]
+          vertical_inner:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [-312.8606265532883, -0.5629257499620252, -225.3615050896461, -2.103375409368313,
+              116935.91815396333, -0.26519223588261925, 0.04075936409806875]
+        ws3:
+          lateral:
+            basis: [V2, V2_over_R, d, inv_R]
+            coefficients: [0.01409158341045211, -1.8550571446052821, -0.00838255770781295, 925.5628149513257]
+          vertical_outer:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [1369.920985128867, 0.12772617688384091, 379.6216134117938, 0.6805343835112025,
+              -5377.121503448307, -0.6852085870158614, 0.011661188531709573]
+          vertical_inner:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [-1374.9829895116154, 0.31445215413133953, -435.4947589071899, -0.6732746411277227,
+              6056.191343983407, 0.680327341509721, -0.011950654716917126]
+        ws4:
+          lateral:
+            basis: [V2, V2_over_R, d, inv_R]
+            coefficients: [-0.0024967800548757477, 0.2907240631255384, 0.009761068550026026, -301.2418253088902]
+          vertical_outer:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [931.9824854852452, -1.912976311737638, 813.6252952157715, 2.393010292107766,
+              -200746.84423600824, -0.16085655770890647, -0.02807539060075964]
+          vertical_inner:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [-932.3272511073037, 1.860638065515477, -792.8718436144371, -2.4210024733553297,
+              200318.57325892657, 0.1616377422013211, 0.02890877250623584]
+        ws5:
+          lateral:
+            basis: [V2, V2_over_R, d, inv_R]
+            coefficients: [0.01202380701267907, -1.6695245547442488, -0.0019376497691729149, 814.8023041933352]
+          vertical_outer:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [896.5145027367507, 0.6233815614845882, 321.2184244527983, 0.19664984630244545,
+              -11584.151797457453, -0.4438727482791199, 0.01452063832075174]
+          vertical_inner:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [-917.9574383073555, 0.29204085493061716, -447.54720482389075, -0.2735575160119812,
+              14064.541105423712, 0.4583713989581017, -0.010328500455191765]
+        ws6:
+          lateral:
+            basis: [V2, V2_over_R, d, inv_R]
+            coefficients: [-0.0009901019886440702, 0.2397305366334264, -0.0013598672306851232, -261.27038398310174]
+          vertical_outer:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [395.6823030759029, -0.6418822024670866, 542.2060351809301, 1.7333201263949802,
+              -94658.04144275315, 0.10376704962461963, -0.016411773142798406]
+          vertical_inner:
+            basis: ['1', V, V_over_R, d, inv_R, R, V_d]
+            coefficients: [-396.21888787285195, 0.6371315509019991, -541.6377722388654, -1.7301076719790576,
+              94629.62198109041, -0.10425741261069224, 0.015872264066445773]
     distribution:
-      model: "paper"                  # "paper" (Eqs. 29-36) or "creep" (docs/distribution.md)
-      canted_threshold_mm: 5.0        # |cant| at or above this uses the canted set
+      model: creep
+      canted_threshold_mm: 5.0
       non_canted:
-        outer: {basis: ["V", "R"], coefficients: [1.015, 0.2425]}
-        inner: {basis: ["V", "R"], coefficients: [3.8444, -0.2207]}
+        outer:
+          basis: [V, R]
+          coefficients: [474.2837784146395, -5.824234714931147]
+        inner:
+          basis: [V, R]
+          coefficients: [-476.90801983895835, 5.860350251741839]
       canted:
-        outer: {basis: ["V", "R", "d"], coefficients: [0.5138, 0.0339, 0.23057]}
-        inner: {basis: ["V", "R", "d"], coefficients: [0.8099, -0.0556, -0.15402]}
-
-    # Safety limits (docs/physics.md section 8); all changeable at run time.
-    safety:
-      window_length_m: 2.0            # sliding mean in distance travelled
-      yq_limit_small_radius: 1.2      # EN 14363, R < yq_radius_boundary_m
-      yq_limit_large_radius: 0.8      # EN 14363, R >= yq_radius_boundary_m
-      yq_radius_boundary_m: 250.0
-      use_nadal_for_flange_climb: true  # instantaneous Y/Q against Nadal(flange angle, mu)
-      flange_climb_duration_s: 0.05   # Y/Q over its limit longer than this -> ERROR
-      prudhomme_alpha: 1.0            # 0.85 for freight
-      unloading_limit: 0.6            # (Q0 - Q) / Q0, EN 14363 twist test
-      warn_fraction: 0.8              # WARN at this fraction of a limit
-      hysteresis_fraction: 0.05       # a level clears below (level fraction - this) of the limit
-      min_speed_m_s: 0.5              # below this no Y/Q alarm (standstill)
-      override_standard_limits: false # true allows limits more lenient than EN 14363's (file only)
-
-    # Recorder inside the node (rosbag2-compatible MCAP).
+        outer:
+          basis: [V, R, d]
+          coefficients: [480.8556116808046, -9.724891730435981, -70.96040003855342]
+        inner:
+          basis: [V, R, d]
+          coefficients: [-444.4097003330741, 8.824845924714893, 69.99745787615805]
+      creep:
+        inner_yq:
+          basis: ['1', inv_R, R, d, V_d]
+          coefficients: [-0.11660274917095674, -12.913086377311386, 0.00011419993271050742, 0.0007728415291480316,
+            -6.1337201380296015e-06]
+      per_wheelset:
+        ws1:
+          non_canted:
+            outer:
+              basis: [V, R]
+              coefficients: [710.0751334981492, -6.6518523390316675]
+            inner:
+              basis: [V, R]
+              coefficients: [-988.1533889522126, 12.502281057272981]
+          canted:
+            outer:
+              basis: [V, R, d]
+              coefficients: [679.8270033772712, -12.710539297729449, -131.5593574948935]
+            inner:
+              basis: [V, R, d]
+              coefficients: [-824.8210575127652, 16.779779410645233, 110.59861781800794]
+          creep:
+            inner_yq:
+              basis: ['1', inv_R, R, d, V_d]
+              coefficients: [-0.2481320172755482, -6.888982887822248, 0.00012237599830747345, 0.00023385783928132946,
+                -5.139030490264555e-08]
+        ws2:
+          non_canted:
+            outer:
+              basis: [V, R]
+              coefficients: [184.4122892425245, -3.663491955446286]
+            inner:
+              basis: [V, R]
+              coefficients: [-183.58644415654626, 3.696759423757168]
+          canted:
+            outer:
+              basis: [V, R, d]
+              coefficients: [245.0956108007044, -6.481775121351997, -27.148364646842552]
+            inner:
+              basis: [V, R, d]
+              coefficients: [-225.0087638181611, 6.469330645275507, 30.015467458901696]
+          creep:
+            inner_yq:
+              basis: ['1', inv_R, R, d, V_d]
+              coefficients: [-0.01592008191823299, -33.96947958816528, 0.0001760877391223878, 0.0010078320881553948,
+                -1.0093912901431588e-05]
+        ws3:
+          non_canted:
+            outer:
+              basis: [V, R]
+              coefficients: [1016.1727645614012, -10.920559658289992]
+            inner:
+              basis: [V, R]
+              coefficients: [-1263.7344597383178, 16.325431768510274]
+          canted:
+            outer:
+              basis: [V, R, d]
+              coefficients: [962.2525170786589, -17.827427361875507, -164.2376472889501]
+            inner:
+              basis: [V, R, d]
+              coefficients: [-1046.2812203872693, 20.45662761249717, 136.18130015352827]
+          creep:
+            inner_yq:
+              basis: ['1', inv_R, R, d, V_d]
+              coefficients: [-0.2830854118126438, -5.57750966877123, 0.00018778323644912142, 0.0002168041244158448,
+                -2.626730318933269e-06]
+        ws4:
+          non_canted:
+            outer:
+              basis: [V, R]
+              coefficients: [138.34391045878786, -2.6300219739682142]
+            inner:
+              basis: [V, R]
+              coefficients: [-146.9217608091398, 2.7776277438920123]
+          canted:
+            outer:
+              basis: [V, R, d]
+              coefficients: [180.8543069440799, -4.822350837357817, -24.39575950969503]
+            inner:
+              basis: [V, R, d]
+              coefficients: [-175.10922155846916, 4.971652072309733, 27.257936616153376]
+          creep:
+            inner_yq:
+              basis: ['1', inv_R, R, d, V_d]
+              coefficients: [0.01593354944252416, -18.333132048597825, 0.00010485052932914908, 0.0010251088082387184,
+                -1.0917141994996765e-05]
+        ws5:
+          non_canted:
+            outer:
+              basis: [V, R]
+              coefficients: [581.1599128285737, -5.289056593291513]
+            inner:
+              basis: [V, R]
+              coefficients: [-675.6587473105856, 7.458046967264937]
+          canted:
+            outer:
+              basis: [V, R, d]
+              coefficients: [510.6258817176444, -7.876974276662194, -87.91557544212823]
+            inner:
+              basis: [V, R, d]
+              coefficients: [-540.7755333087191, 9.305758234495462, 74.65821709391096]
+          creep:
+            inner_yq:
+              basis: ['1', inv_R, R, d, V_d]
+              coefficients: [-0.29992046460458016, -4.376400315848006, 0.00017372903404732728, 0.00015843135805629824,
+                -2.389606735609192e-06]
+        ws6:
+          non_canted:
+            outer:
+              basis: [V, R]
+              coefficients: [79.42530384657792, -1.5927538452417145]
+            inner:
+              basis: [V, R]
+              coefficients: [-83.01659354063793, 1.6494059747206828]
+          canted:
+            outer:
+              basis: [V, R, d]
+              coefficients: [74.76120057711391, -1.9500743048100353, -8.725450617710534]
+            inner:
+              basis: [V, R, d]
+              coefficients: [-69.02773984582085, 1.9796345647354423, 12.761672696191285]
+          creep:
+            inner_yq:
+              basis: ['1', inv_R, R, d, V_d]
+              coefficients: [-0.01878043136080842, -1.1073839568234531, 0.00014827934504344406, 0.0009934174879259845,
+                -1.133336823042505e-05]
+    safety: {window_length_m: 2.0, yq_limit_small_radius: 1.2, yq_limit_large_radius: 0.8, yq_radius_boundary_m: 250.0,
+      use_nadal_for_flange_climb: true, flange_climb_duration_s: 0.05, prudhomme_alpha: 1.0, unloading_limit: 0.6,
+      warn_fraction: 0.8, hysteresis_fraction: 0.05, min_speed_m_s: 0.5}
     recorder:
       enabled: false
-      folder: "recordings"
-      topics: ["inputs", "outputs"]   # "inputs", "outputs", or explicit topic names
-      max_file_size_mb: 512.0         # rotate at this size (0 = never)
-      max_duration_s: 600.0           # rotate after this long (0 = never)
-      compression: "zstd"             # "zstd", "lz4" or "none"
+      folder: recordings
+      topics: [inputs, outputs]
+      max_file_size_mb: 512.0
+      max_duration_s: 600.0
+      compression: zstd
       chunk_size_kb: 1024.0
-      queue_length: 20000             # messages waiting for the writer thread (5 s at 100 Hz); then oldest dropped
-
-# Reference vehicle model (wr_force_monitor.sim; `simulate --vehicle`). What the
-# estimator does not know. ALL VALUES ASSUMED: plausible for a 35 t low-floor
-# tram (not given by the paper); see docs/reference-model.md. Topology: body 1
-# rests on bogie 1 (front) and on the articulation above bogie 2 (rear), body 2
-# on the articulation above bogie 2 (front) and on bogie 3 (rear); each body
-# end carries half a body, which with 1100 kg wheelsets, 2500 kg frames and
-# 10450 kg bodies reproduces the static spring loads of the vehicle block.
-wr_force_monitor_reference_model:
-  ros__parameters:
-    primary:
-      cx_n_s_per_m: 2.0e3             # assumed, per axle box (the other rates: vehicle.primary)
-    wheelset:                         # mass: vehicle.wheelset_mass_kg
-      ixx_kg_m2: 600.0                # assumed, roll
-      iyy_kg_m2: 80.0                 # assumed, about the axle (spin)
-      izz_kg_m2: 600.0                # assumed, yaw
-      spin_inertia_kg_m2: 80.0        # assumed, gyroscopic moments
-    bogie_frame:
-      mass_kg: 2500.0                 # assumed; with the bodies reproduces the static loads
-      ixx_kg_m2: 1400.0
-      iyy_kg_m2: 1100.0
-      izz_kg_m2: 2300.0
-    car_body:                         # each of the two bodies
-      mass_kg: 10450.0                # assumed; 6*1100 + 3*2500 + 2*10450 = 35000 kg
-      ixx_kg_m2: 11500.0              # ~ m (w^2 + h^2) / 12, w = 2.65 m, h = 2.5 m
-      iyy_kg_m2: 92000.0              # ~ m (L^2 + h^2) / 12, L = 10 m
-      izz_kg_m2: 93000.0
-    car_body_com_above_rail_m: 1.45   # assumed (low floor)
-    speed_held_bogie: "bogie1"        # its wheelsets carry the imposed speed (traction); the
-                                      # others are free in x (docs/reference-model.md)
-    secondary:                        # four springs per body end, at the bogie centre
-      spring_lateral_spacing_m: 1.9   # assumed
-      spring_longitudinal_spacing_m: 1.2
-      height_above_rail_m: 0.70
-      kx_n_per_m: 6.0e4               # assumed, per spring (shear)
-      ky_n_per_m: 6.0e4
-      kz_n_per_m: 8.0e4               # ~1.25 Hz body bounce
-      cz_n_s_per_m: 4.0e3             # per spring (vertical dampers lumped)
-      lateral_damper_n_s_per_m: 1.5e4 # one per bogie
-      bump_stop_clearance_m: 0.03     # lateral, per bogie
-      bump_stop_stiffness_n_per_m: 2.0e6
-      traction_rod_stiffness_n_per_m: 5.0e6  # longitudinal link, per body end
-      traction_rod_damping_n_s_per_m: 2.0e4
-    articulation:                     # joint between the bodies above bogie 2
-      stiffness_n_per_m: 5.0e7        # translational, each direction
-      damping_n_s_per_m: 2.0e5
-      roll_stiffness_n_m_per_rad: 5.0e6  # roll-coupled articulation
-      roll_damping_n_m_s_per_rad: 5.0e4
-      yaw_stiffness_n_m_per_rad: 0.0  # free in yaw
-      pitch_stiffness_n_m_per_rad: 0.0  # free in pitch
-    contact:
-      wheel_profile: "S1002"          # EN 13715 (stand-in for the ITA tram wheel)
-      rail_profile: "60E1"            # EN 13674-1 (stand-in for the grooved rail)
-      rail_inclination: 0.025         # 1:40
-      flange_back_m: 1.360
-      young_pa: 2.1e11
-      poisson: 0.28
+    provenance:
+      coefficients: calibrated
+      source: wr-force-monitor 0.1.0 demo (creep, per-wheelset, rich bases; chosen on held-out runs HO_clean,
+        HO_noise, HO_noise_bias, HO_irregular, OUT_speed, OUT_radius, OUT_cant, OUT_friction)
+      vehicle_sha256: d96821eaccfb5d13ba02b4db4a918e9191bb3ec058ed87f4044b8baf1959aa09
+      calibrated_on: [grid_R89_V10_h0, grid_R89_V10_h52, grid_R89_V15_h0, grid_R89_V15_h52, grid_R89_V15_h100,
+        grid_R89_V20_h0, grid_R89_V20_h52, grid_R89_V20_h100, grid_R89_V25_h0, grid_R89_V25_h52, grid_R89_V25_h100,
+        grid_R89_V30_h0, grid_R89_V30_h52, grid_R89_V30_h100, grid_R150_V10_h0, grid_R150_V10_h52, grid_R150_V15_h0,
+        grid_R150_V15_h52, grid_R150_V20_h0, grid_R150_V20_h52, grid_R150_V20_h100, grid_R150_V25_h0,
+        grid_R150_V25_h52, grid_R150_V25_h100, grid_R150_V30_h0, grid_R150_V30_h52, grid_R150_V30_h100,
+        grid_R240_V10_h0, grid_R240_V10_h52, grid_R240_V15_h0, grid_R240_V15_h52, grid_R240_V20_h0, grid_R240_V20_h52,
+        grid_R240_V25_h0, grid_R240_V25_h52, grid_R240_V25_h100, grid_R240_V30_h0, grid_R240_V30_h52,
+        grid_R240_V30_h100, grid_R300_V10_h0, grid_R300_V10_h52, grid_R300_V15_h0, grid_R300_V15_h52,
+        grid_R300_V20_h0, grid_R300_V20_h52, grid_R300_V25_h0, grid_R300_V25_h52, grid_R300_V30_h0, grid_R300_V30_h52,
+        grid_R300_V30_h100, grid_T_V10, grid_T_V15, grid_T_V20, grid_T_V25, grid_T_V30]

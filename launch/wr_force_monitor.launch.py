@@ -1,9 +1,12 @@
 """Launch the onboard node on a real ROS 2 install (``ros2 launch wr_force_monitor ...``).
 
-Arguments: ``params_file`` (default: the package's config/ita_tram.yaml),
-``namespace`` (the vehicle's namespace; input topics resolve in it) and
-``log_level``. Needs the ``launch`` and ``launch_ros`` packages of a ROS
-distribution; the project's tests do not import this file.
+Arguments: ``params_file`` (default: the package's config/ita_tram.yaml,
+calibrated for the reference tram and keyed ``/**`` so it matches the node in
+any namespace), ``namespace`` (the vehicle's namespace; input topics resolve in
+it, outputs go to ``<namespace>/wr_force_monitor/...``) and ``log_level``.
+Needs the ``launch`` and ``launch_ros`` packages of a ROS distribution (not on
+PyPI); test/ros/test_node_namespaces.py reads this file with stand-ins for them
+and starts the node with the command line it describes.
 """
 
 from __future__ import annotations

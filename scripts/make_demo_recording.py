@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Write the shipped demo recording ``wr_force_monitor/data/demo_curve.mcap``.
 
-A quasi-static pass of the six-wheelset ITA tram (config/ita_tram.yaml) at
+A quasi-static pass of the six-wheelset ITA tram (config/ita_tram_paper.yaml) at
 20 km/h through a left-hand curve: tangent 30 m, clothoid 20 m, circular arc
 R = 150 m for 40 m, clothoid 20 m, tangent 30 m; cant 50 mm (outer = right rail
 raised) ramped with the clothoids; sampled at 100 Hz from the moment the first
@@ -45,7 +45,7 @@ import yaml
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_OUTPUT = REPO / "wr_force_monitor" / "data" / "demo_curve.mcap"
-DEFAULT_VEHICLE = REPO / "config" / "ita_tram.yaml"
+DEFAULT_VEHICLE = REPO / "config" / "ita_tram_paper.yaml"
 
 GRAVITY = 9.81  # m/s^2, as REP-145 and the project's constants
 SPEED_KMH = 20.0
@@ -103,7 +103,8 @@ class Vehicle:
 def read_vehicle(path: Path) -> Vehicle:
     """The few vehicle values this script needs, straight from the YAML file."""
     data = yaml.safe_load(path.read_text(encoding="utf-8"))
-    v = data["wr_force_monitor"]["ros__parameters"]["vehicle"]
+    block = data.get("/**") or data["wr_force_monitor"]
+    v = block["ros__parameters"]["vehicle"]
     primary = v["primary"]
     wheelsets = tuple(
         Wheelset(

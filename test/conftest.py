@@ -16,13 +16,14 @@ from wr_force_monitor.config.params import MonitorParams, load_params
 os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 
 ROOT = Path(__file__).resolve().parents[1]
-PARAMS_FILE = ROOT / "config" / "ita_tram.yaml"
+#: The paper's coefficients: the tests' numbers do not move when the shipped file is recalibrated.
+PARAMS_FILE = ROOT / "config" / "ita_tram_paper.yaml"
 
 
 def write_params(path: Path, **sections: dict[str, Any]) -> Path:
     """The project's parameter file with some sections' keys replaced."""
     data = yaml.safe_load(PARAMS_FILE.read_text())
-    block = data["wr_force_monitor"]["ros__parameters"]
+    block = data["/**"]["ros__parameters"]
     for name, values in sections.items():
         block.setdefault(name, {}).update(values)
     path.write_text(yaml.safe_dump(data, sort_keys=False))

@@ -24,7 +24,8 @@ from wr_force_monitor.sim.runner import simulate
 from wr_force_monitor.sim.scenario import parse_scenario
 
 ROOT = Path(__file__).resolve().parents[1]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
+PARAMS = ROOT / "config" / "ita_tram_paper.yaml"
 
 
 def _scenario(name: str, speed_kmh: float, radius_m: float, cant_mm: float):  # type: ignore[no-untyped-def]
@@ -49,7 +50,7 @@ def _scenario(name: str, speed_kmh: float, radius_m: float, cant_mm: float):  # 
 
 @pytest.mark.slow
 def test_corrected_estimate_is_closer_to_the_truth_in_curves(tmp_path: Path) -> None:
-    params = load_params(VEHICLE)
+    params = load_params(PARAMS)
     grid = [("c1", 15, 100, 0), ("c2", 25, 100, 0), ("c3", 15, 200, 40), ("c4", 25, 200, 40)]
     runs = []
     for name, v, r, h in [*grid, ("held_out", 20, 150, 20)]:

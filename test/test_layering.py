@@ -36,13 +36,16 @@ MAY_IMPORT: dict[str, set[str]] = {
     "constants": set(),
     "errors": set(),
     "interface": set(),
+    "progress": set(),
     "cdr": {"cdr"},
     "core": {"core", "constants", "errors"},
-    "config": {"config", "core", "constants", "errors", "interface"},
+    "config": {"config", "core", "constants", "errors", "interface", "__init__"},
     "outputs": {"config", "core", "constants", "interface"},
-    "bag": {"bag", "cdr", "errors", "__init__"},
+    # config.files (where installed files are; standard library only): the message definitions
+    "bag": {"bag", "cdr", "errors", "__init__", "config.files"},
     # the reference model never imports the estimator (core, nor config.params, which does)
-    "sim": {"sim", "interface", "cdr", "bag", "constants", "errors", "__init__", "config.reader"},
+    "sim": {"sim", "interface", "cdr", "bag", "constants", "errors", "__init__", "config.reader"}
+    | {"config.files", "progress"},
     "live": {"live", "interface", "cdr", "bag", "config", "core", "outputs", "constants", "errors"},
     "offline": {"offline", "interface", "cdr", "bag", "config", "core", "outputs", "constants"}
     | {"errors"},
@@ -52,7 +55,7 @@ MAY_IMPORT: dict[str, set[str]] = {
     "dashboard": {"dashboard", "interface", "cdr", "bag", "config", "core", "outputs"}
     | {"constants", "errors", "__init__"},
     "evaluation": {"evaluation", "offline", "sim", "interface", "bag", "config", "core"}
-    | {"outputs", "constants", "errors"},
+    | {"outputs", "constants", "errors", "progress", "__init__"},
     # fleet tasks run on plain Dask workers: the offline estimator, no ROS graph, no node
     "fleet": {"fleet", "offline", "bag", "config", "core", "constants", "errors", "__init__"},
     "cli": {
@@ -67,6 +70,7 @@ MAY_IMPORT: dict[str, set[str]] = {
         "core",
         "constants",
         "errors",
+        "progress",
         "__init__",
         "dashboard",
     },
@@ -78,19 +82,20 @@ THIRD_PARTY: dict[str, set[str]] = {
     "constants": set(),
     "errors": set(),
     "interface": set(),
+    "progress": {"tqdm"},
     "cdr": {"numpy"},
     "core": {"numpy", "scipy", "filterpy"},
     "config": {"numpy", "yaml"},
     "outputs": {"numpy"},
     "bag": {"numpy", "mcap", "yaml", "zstandard", "lz4"},
-    "sim": {"numpy", "scipy", "yaml", "numba", "tqdm"},
+    "sim": {"numpy", "scipy", "yaml", "numba"},
     "live": {"numpy"},
     "offline": {"numpy"},
     "ros": {"numpy", "yaml", *ROS},
     "dashboard": {"numpy"},
     "evaluation": {"numpy", "scipy", "yaml", "matplotlib", "tqdm"},
     "fleet": {"numpy", "matplotlib", "dask", "distributed"},
-    "cli": {"tqdm"},
+    "cli": {"yaml", "tqdm"},
 }
 
 #: (part, package) allowed only inside functions: the feature that needs it is optional there.
@@ -188,8 +193,8 @@ def _internal_target(module: str) -> str:
     parts = module.split(".")
     if len(parts) == 1:
         return "__init__"
-    if ".".join(parts[1:3]) == "config.reader":
-        return "config.reader"
+    if ".".join(parts[1:3]) in ("config.reader", "config.files"):
+        return ".".join(parts[1:3])
     return parts[1]
 
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 import yaml
 
@@ -103,3 +105,27 @@ def test_qos_yaml_is_rosbag2_shape() -> None:
         }
     ]
     assert not text.endswith("\n")  # yaml-cpp's YAML::Dump has no final newline
+
+
+def test_definitions_fall_back_to_the_interpreters_prefix(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A sourced colcon workspace sets AMENT_PREFIX_PATH to a prefix without the message
+    definitions; pip-installed ROS keeps them under sys.prefix, which is searched next."""
+    from wr_force_monitor.bag import definitions
+
+    monkeypatch.setenv("AMENT_PREFIX_PATH", str(tmp_path))
+    definitions._msg_text.cache_clear()
+    definitions.full_message_definition.cache_clear()
+    try:
+        text = definitions.full_message_definition("sensor_msgs/msg/Imu")
+        assert text.startswith("# This is a message to hold data from an IMU")
+        monkeypatch.setattr(definitions.sys, "prefix", str(tmp_path / "nowhere"))
+        definitions._msg_text.cache_clear()
+        with pytest.raises(UnknownMessageTypeError) as info:
+            definitions._msg_text("sensor_msgs", "Imu")
+        assert f"under AMENT_PREFIX_PATH ({tmp_path})" in str(info.value)
+        assert f"nor under the interpreter's prefix {tmp_path / 'nowhere'}" in str(info.value)
+    finally:
+        definitions._msg_text.cache_clear()
+        definitions.full_message_definition.cache_clear()

@@ -61,7 +61,7 @@ def test_topics_rate_and_metadata() -> None:
     assert topics["/bogie3/imu"] == "sensor_msgs/msg/Imu"
     assert topics["/speed"] == "geometry_msgs/msg/TwistStamped"
     assert scenario["radius_m"] == "150"
-    assert scenario["vehicle_file"] == "config/ita_tram.yaml"
+    assert scenario["vehicle_file"] == "config/ita_tram_paper.yaml"
     # first wheelset 0 -> 140 m + 19 m (last wheelset behind it) at 20 km/h, 100 Hz
     expected = math.floor(159.0 / SPEED * 100) + 1
     assert {i.message_count for i in infos} == {expected}

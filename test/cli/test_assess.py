@@ -15,12 +15,13 @@ from wr_force_monitor.core.en14363 import WheelsetAssessment
 
 ROOT = Path(__file__).resolve().parents[2]
 DEMO = ROOT / "wr_force_monitor" / "data" / "demo_curve.mcap"
-PARAMS = ROOT / "config" / "ita_tram.yaml"
+PARAMS = ROOT / "config" / "ita_tram_paper.yaml"
 
 
 @lru_cache(maxsize=1)
 def _demo() -> tuple[list[WheelsetAssessment], list[str]]:
-    return assess_file(str(DEMO), str(PARAMS))
+    done = assess_file(str(DEMO), str(PARAMS))
+    return done.results, done.lines
 
 
 def test_assess_is_a_command() -> None:

@@ -10,7 +10,7 @@ import yaml
 from wr_force_monitor.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 
 
 def scenario(tmp_path: Path) -> Path:

@@ -20,7 +20,8 @@ def test_demo_without_simulation_summarises_the_bundled_recording(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     assert (
-        main(["demo", "--no-simulation", "--params", str(REPO / "config" / "ita_tram.yaml")]) == 0
+        main(["demo", "--no-simulation", "--params", str(REPO / "config" / "ita_tram_paper.yaml")])
+        == 0
     )
     out = capsys.readouterr().out
     assert "demo_curve.mcap" in out
@@ -42,7 +43,31 @@ def test_demo_quick_runs_the_whole_pipeline(
     assert main(["demo", "--quick", "--no-progress", "--out", str(out)]) == 0
     text = capsys.readouterr().out
     assert "Table 4" in text and "Goals" in text and "demo finished" in text
-    load_params(out / "calibrated.yaml")
+    calibrated = load_params(out / "calibrated.yaml")
+    assert calibrated.provenance is not None and calibrated.coefficient_warning() is None
+    assert len(calibrated.provenance.calibrated_on) == 3
     validate_json(json.loads((out / "evaluation.json").read_text()))
     assert (out / "report.html").stat().st_size > 100_000
     assert len(list((out / "runs").glob("*.mcap"))) == 4
+
+
+def test_quick_and_full_demo_write_to_different_folders(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--quick never overwrites the full demo's runs and calibrated file (out/demo)."""
+    from wr_force_monitor.evaluation import campaign, demo
+
+    seen: list[tuple[Path, Path]] = []
+
+    def fake_campaign(specs: object, params: Path, out_dir: Path, **kwargs: object) -> object:
+        seen.append((out_dir, params))
+        return demo.DemoOutcome(out_dir / "c.yaml", out_dir / "e.json", out_dir / "r.html", "x", "")
+
+    monkeypatch.setattr(campaign, "simulated_campaign", lambda *a, **k: [])
+    monkeypatch.setattr(demo, "run_campaign", fake_campaign)
+    monkeypatch.chdir(tmp_path)
+    assert main(["demo", "--quick"]) == 0
+    assert main(["demo"]) == 0
+    capsys.readouterr()
+    assert [d for d, _ in seen] == [Path("out/demo-quick"), Path("out/demo")]
+    assert all(p == REPO / "config" / "ita_tram_paper.yaml" for _, p in seen)  # the base file

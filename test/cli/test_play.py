@@ -107,3 +107,50 @@ def test_recorded_qos_becomes_the_offered_profile() -> None:
     assert p.reliability == ReliabilityPolicy.BEST_EFFORT
     assert p.durability == DurabilityPolicy.TRANSIENT_LOCAL
     assert qos_profile(None).reliability == ReliabilityPolicy.RELIABLE
+
+
+def test_rate_shortfall_hand_worked() -> None:
+    from wr_force_monitor.ros.play import PlayResult, rate_shortfall
+
+    # 10 s of recording in 4 s: 2.5 x real time; at --rate 2 that is reached
+    kept = PlayResult(1000, 10.0, 4.0, 0.003)
+    assert kept.achieved_rate == 2.5
+    assert rate_shortfall(kept, 2.0) is None
+    assert rate_shortfall(kept, 2.6) is None  # within 5 % (2.47 <= 2.5)
+    text = rate_shortfall(kept, 4.0)
+    assert text == (
+        "the requested rate 4 x real time was not reached: 10.00 s of recording took "
+        "4.00 s (2.50 x real time); messages were published up to 0.00 s after their due time"
+    )
+    assert rate_shortfall(PlayResult(1, 0.0, 0.0, 0.0), 100.0) is None  # one message: no rate
+
+
+@pytest.mark.dds
+def test_play_measures_the_rate_it_kept(ros: RosSession, tmp_path: Path) -> None:
+    """A clock that advances 5 ms per publication, recorded spacing 10 ms, --rate 4 (2.5 ms
+    due): the player falls behind, and its result says by how much."""
+    from wr_force_monitor.ros.play import play, rate_shortfall
+
+    params = load_params(PARAMS_FILE)
+    bag = write_bag(tmp_path / "in.mcap", sensor_messages(params, 21))
+    now = [0]
+
+    def clock() -> int:
+        now[0] += 5_000_000 if calls[0] % 2 else 0  # every second call is after a publish
+        calls[0] += 1
+        return now[0]
+
+    calls = [0]
+
+    def sleep(s: float) -> None:
+        now[0] += round(s * 1e9)
+
+    result = play(
+        str(bag), rate=4.0, topics=["/speed"], context=ros.context, clock=clock, sleep=sleep
+    )
+    assert result.published == 21
+    assert result.recorded_s == pytest.approx(0.2)
+    assert result.achieved_rate < 3.0
+    text = rate_shortfall(result, 4.0)
+    assert text is not None and "was not reached" in text
+    assert result.max_lag_s > 0.04

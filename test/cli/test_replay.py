@@ -109,3 +109,40 @@ def test_alarm_changes_hand_worked() -> None:
         (100 * s, 1, 4),
         (101 * s, OK, 5),
     ]
+
+
+def test_output_says_what_it_was_made_from(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Provenance in the output (read with mcap's own reader): parameter file and its hash,
+    package version, input file; and a warning when the coefficients are the paper's."""
+    import hashlib
+
+    from mcap.reader import make_reader
+
+    from wr_force_monitor import __version__
+
+    out = tmp_path / "out.mcap"
+    argv = ["replay", str(recording), "--params", str(PARAMS_FILE), "-o", str(out)]
+    assert main([*argv, "--no-progress"]) == 0
+    err = capsys.readouterr().err
+    assert "warning:" in err and "published" in err and "not calibrated for ITA" in err
+    with out.open("rb") as f:
+        meta = {m.name: m.metadata for m in make_reader(f).iter_metadata()}
+    m = meta["wr_force_monitor"]
+    assert m["command"] == "replay" and m["version"] == __version__
+    assert m["params"] == str(PARAMS_FILE.resolve())
+    assert m["params_sha256"] == hashlib.sha256(PARAMS_FILE.read_bytes()).hexdigest()
+    assert m["input"] == str(recording.resolve())
+    assert m["input_sha256"] == hashlib.sha256(recording.read_bytes()).hexdigest()
+    assert m["coefficients"] == "published" and "published" in m["coefficient_warning"]
+
+
+def test_progress_in_a_log_is_plain_lines(
+    recording: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    argv = ["replay", str(recording), "--params", str(PARAMS_FILE), "-o", str(tmp_path / "o.mcap")]
+    assert main(argv) == 0  # stderr is not a terminal here: no bar, a closing line
+    err = capsys.readouterr().err
+    assert "\r" not in err
+    assert any(line.startswith("replay: ") and line.endswith(", done") for line in err.splitlines())

@@ -12,7 +12,7 @@ from wr_force_monitor.config.params import load_params, original_mapping, params
 from wr_force_monitor.errors import ConfigError
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_paper.yaml"
 
 
 def _doc() -> dict[str, Any]:
@@ -26,7 +26,7 @@ def _write(tmp_path: Path, doc: dict[str, Any], name: str = "x.yaml") -> Path:
 
 
 def _params(doc: dict[str, Any]) -> dict[str, Any]:
-    return doc["wr_force_monitor"]["ros__parameters"]  # type: ignore[no-any-return]
+    return doc["/**"]["ros__parameters"]  # type: ignore[no-any-return]
 
 
 def test_shipped_file_loads_with_si_values() -> None:

@@ -8,7 +8,7 @@ from pathlib import Path
 from wr_force_monitor.config.params import MonitorParams, load_params
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE_FILE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE_FILE = ROOT / "config" / "ita_tram_paper.yaml"
 
 
 @lru_cache(maxsize=1)

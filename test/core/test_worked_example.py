@@ -18,7 +18,7 @@ from wr_force_monitor.core.track import cant_deficiency_mm
 
 from .helpers import ita_params
 
-# inputs of the example (ws1 of config/ita_tram.yaml, left curve R = 150 m, cant 20 mm)
+# inputs of the example (ws1 of config/ita_tram_paper.yaml, left curve R = 150 m, cant 20 mm)
 F_Y, F_Z = 0.6, 9.9
 DZ_L, DZ_R, DY_L, DY_R = -0.002, 0.003, -0.0008, -0.0008
 RATES = (0.01, -0.005, 0.002, 0.002)

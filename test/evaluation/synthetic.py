@@ -29,7 +29,7 @@ from wr_force_monitor.offline.inputs import load_recording
 from wr_force_monitor.offline.run import estimate_recording
 
 REPO = Path(__file__).resolve().parents[2]
-BASE_YAML = REPO / "config" / "ita_tram.yaml"
+BASE_YAML = REPO / "config" / "ita_tram_paper.yaml"
 G = 9.81
 S0 = 1.5
 RATE_HZ = 50.0

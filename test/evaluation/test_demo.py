@@ -105,11 +105,21 @@ def test_campaign_needs_grid_and_held_out_runs(tmp_path: Path) -> None:
 
 
 def test_reference_fingerprint_ignores_estimator_settings(tmp_path: Path) -> None:
+    import yaml
+
     from wr_force_monitor.evaluation.campaign import reference_vehicle_text
 
-    a = syn.write_params(tmp_path / "a.yaml")
-    b = syn.write_params(tmp_path / "b.yaml", safety={"warn_fraction": 0.7})
-    c = syn.write_params(tmp_path / "c.yaml", vehicle={"total_mass_kg": 36000.0})
+    model = yaml.safe_load((syn.REPO / "config" / "ita_tram_reference_model.yaml").read_text())
+
+    def vehicle_file(params: Path) -> Path:
+        model["wr_force_monitor_reference_model"]["ros__parameters"]["vehicle_file"] = params.name
+        out = params.with_suffix(".model.yaml")
+        out.write_text(yaml.safe_dump(model).replace("60E1", "'60E1'"))
+        return out
+
+    a = vehicle_file(syn.write_params(tmp_path / "a.yaml"))
+    b = vehicle_file(syn.write_params(tmp_path / "b.yaml", safety={"warn_fraction": 0.7}))
+    c = vehicle_file(syn.write_params(tmp_path / "c.yaml", vehicle={"total_mass_kg": 36000.0}))
     assert reference_vehicle_text(a) == reference_vehicle_text(b)
     assert reference_vehicle_text(a) != reference_vehicle_text(c)
 

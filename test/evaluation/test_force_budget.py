@@ -26,7 +26,7 @@ from wr_force_monitor.sim.force_budget import NEGLECTED, TARGETS, TERMS
 from wr_force_monitor.sim.scenario import parse_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 
 
 @pytest.fixture(scope="module")

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import yaml
 
 from test.conftest import write_params
 from test.live.synthetic import Episode, sensor_messages, write_bag
@@ -249,7 +250,7 @@ def test_replay_equals_the_live_node_fed_by_play(
     node = start_node(ros, pfile)
     ros.start()
     sent = play(str(bag), rate=1.0, context=ros.context, wait_for_subscribers_s=60.0)
-    assert sent == len(messages)
+    assert sent.published == len(messages)
     # Until the node has taken everything in (on a loaded machine later, and maybe not
     # every message: the inputs are best effort); equality does not depend on it.
     wait_until_settled(
@@ -486,3 +487,47 @@ def test_full_disk_reported_while_the_node_keeps_computing(
     ][-1]
     assert "recording stopped" in rec.message and "No space left on device" in rec.message
     assert node.recorder.error is not None
+
+
+def test_inputs_are_recorded_with_the_publishers_offered_qos(
+    ros: RosSession, tmp_path: Path, params: MonitorParams
+) -> None:
+    """As `ros2 bag record`: the channel's offered_qos_profiles is the publisher's (here
+    reliable on /speed, best effort on the others), read back with mcap's reader. Discovery
+    does not carry the history depth: that stays the sensor-data profile's (5)."""
+    from geometry_msgs.msg import TwistStamped
+    from mcap.reader import make_reader
+    from rclpy.node import Node
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+
+    folder = tmp_path / "rec"
+    pfile = write_params(
+        tmp_path / "p.yaml", recorder={"enabled": True, "folder": str(folder), "topics": ["inputs"]}
+    )
+    node = start_node(ros, pfile)
+    pub_node = ros.add(Node("speed_source", context=ros.context))
+    reliable = QoSProfile(depth=7, reliability=ReliabilityPolicy.RELIABLE)  # type: ignore[no-untyped-call]
+    speed_pub = pub_node.create_publisher(TwistStamped, "/speed", reliable)
+    messages = sensor_messages(params, 30, seed=5)
+    feeder = Feeder(ros, {t: ty for t, ty in topic_types(messages).items() if t != "/speed"})
+    ros.start()
+    feeder.wait_connected(timeout_s=30.0)
+    wait_for(lambda: speed_pub.get_subscription_count() > 0, 30.0, "the node's /speed subscription")
+    for _, topic, msg in messages:
+        (speed_pub if topic == "/speed" else feeder.pubs[topic]).publish(msg)
+    wait_for(lambda: node.recorder.messages >= 100, 30.0, "recorded input messages")
+    ros.executor.remove_node(node)
+    node.destroy_node()
+    ros.nodes.remove(node)
+    (path,) = sorted(folder.glob("*.mcap"))
+    with path.open("rb") as f:
+        summary = make_reader(f).get_summary()
+    assert summary is not None
+    qos = {
+        c.topic: yaml.safe_load(c.metadata["offered_qos_profiles"])[0]
+        for c in summary.channels.values()
+    }
+    assert qos["/speed"]["reliability"] == "reliable"
+    assert qos["/speed"]["durability"] == "volatile" and qos["/speed"]["depth"] == 5
+    imu = qos["/ws1/axlebox/left/imu"]
+    assert imu["reliability"] == "best_effort" and imu["depth"] == 5

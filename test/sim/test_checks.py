@@ -23,7 +23,7 @@ from wr_force_monitor.sim.statics import static_equilibrium
 from wr_force_monitor.sim.track import curve_layout
 from wr_force_monitor.sim.vehicle_model import load_reference_vehicle
 
-VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram.yaml"
+VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram_reference_model.yaml"
 
 
 def scenario(

@@ -28,7 +28,7 @@ from wr_force_monitor.sim.runner import prepare, run_blocks
 from wr_force_monitor.sim.scenario import parse_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 
 # hand case: one wheelset, springs at y = +-1 m on the axle line
 M, IXX, I_SPIN, R_MODEL = 1000.0, 500.0, 100.0, 0.5

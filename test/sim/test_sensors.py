@@ -149,7 +149,7 @@ def test_sensor_readings_satisfy_the_wheelset_balance_of_method_md() -> None:
     from wr_force_monitor.sim.runner import run_in_memory
     from wr_force_monitor.sim.scenario import parse_scenario
 
-    vehicle = Path(__file__).resolve().parents[2] / "config" / "ita_tram.yaml"
+    vehicle = Path(__file__).resolve().parents[2] / "config" / "ita_tram_reference_model.yaml"
     data = {
         "name": "balance",
         "speed_kmh": 25.0,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -16,9 +17,13 @@ from wr_force_monitor.sim.bodies import (
     ELEMENT_SECONDARY,
     build_assembly,
 )
-from wr_force_monitor.sim.vehicle_model import load_reference_vehicle, static_box_loads_n
+from wr_force_monitor.sim.vehicle_model import (
+    load_reference_vehicle,
+    reference_blocks,
+    static_box_loads_n,
+)
 
-VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram.yaml"
+VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram_reference_model.yaml"
 
 
 def test_tram_masses_and_static_loads() -> None:
@@ -66,6 +71,7 @@ def test_assembly_preloads_carry_the_weight(topology: str) -> None:
 def _write_modified(tmp_path: Path, edit: dict[str, object]) -> Path:
     data = yaml.safe_load(VEHICLE.read_text())
     model = data["wr_force_monitor_reference_model"]["ros__parameters"]
+    model["vehicle_file"] = str(VEHICLE.parent / model["vehicle_file"])
     for dotted, value in edit.items():
         node = model
         *path, last = dotted.split(".")
@@ -113,6 +119,34 @@ def test_missing_model_block_is_refused(tmp_path: Path) -> None:
         load_reference_vehicle(p)
     with pytest.raises(ConfigError, match=r"topology = 'train' must be one of tram, one_bogie"):
         load_reference_vehicle(VEHICLE, "train")
+
+
+def test_vehicle_file_names_the_estimators_vehicle_block(tmp_path: Path) -> None:
+    """The model file's vehicle_file (relative to it) holds the shared vehicle block; one
+    file holding both blocks reads the same, and so hashes the same for the demo's cache."""
+    blocks = reference_blocks(VEHICLE)
+    assert [p.name for p in blocks.paths] == [VEHICLE.name, "ita_tram_paper.yaml"]
+    assert "vehicle_file" not in blocks.model
+    data = yaml.safe_load(VEHICLE.read_text())
+    data["wr_force_monitor_reference_model"]["ros__parameters"].pop("vehicle_file")
+    paper = yaml.safe_load((VEHICLE.parent / "ita_tram_paper.yaml").read_text())
+    one = tmp_path / "one.yaml"
+    one.write_text(
+        yaml.safe_dump({**paper, **data}).replace("rail_profile: 60E1", "rail_profile: '60E1'")
+    )
+    assert reference_blocks(one).canonical_text() == blocks.canonical_text()
+    assert load_reference_vehicle(one) == replace(load_reference_vehicle(VEHICLE), source=str(one))
+
+
+def test_a_missing_vehicle_file_is_refused_with_its_name(tmp_path: Path) -> None:
+    data = yaml.safe_load(VEHICLE.read_text())
+    data["wr_force_monitor_reference_model"]["ros__parameters"]["vehicle_file"] = "nope.yaml"
+    p = tmp_path / "v.yaml"
+    p.write_text(yaml.safe_dump(data).replace("rail_profile: 60E1", "rail_profile: '60E1'"))
+    with pytest.raises(
+        ConfigError, match=r"v.yaml: vehicle_file = 'nope.yaml': .*nope.yaml is not a file"
+    ):
+        load_reference_vehicle(p)
 
 
 def test_curve_geometry_between_bodies_is_the_chord_versine() -> None:

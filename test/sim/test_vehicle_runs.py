@@ -11,7 +11,7 @@ import pytest
 from wr_force_monitor.sim.runner import run_in_memory
 from wr_force_monitor.sim.scenario import Scenario, parse_scenario
 
-VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram.yaml"
+VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram_reference_model.yaml"
 
 
 def tangent_run(**extra: Any) -> Scenario:

@@ -20,6 +20,7 @@ from pathlib import Path
 from typing import Any
 
 from wr_force_monitor.bag.errors import UnknownMessageTypeError
+from wr_force_monitor.config.files import prefixes
 
 #: The ``ros2msg`` delimiter line (80 '=').
 DELIMITER = "=" * 80
@@ -82,19 +83,22 @@ def type_name_of(msg: Any) -> str:
     return name
 
 
-def _prefixes() -> list[Path]:
-    raw = os.environ.get("AMENT_PREFIX_PATH") or sys.prefix
-    return [Path(p) for p in raw.split(os.pathsep) if p]
-
-
 def _share_file(package: str, name: str, suffix: str) -> Path:
-    for prefix in _prefixes():
+    """``<prefix>/share/<package>/msg/<name><suffix>`` in the first prefix holding it.
+
+    The prefixes are AMENT_PREFIX_PATH's, then the interpreter's (pip-installed ROS
+    wheels put the definitions there; a sourced colcon workspace of this package
+    alone sets AMENT_PREFIX_PATH to a prefix without them).
+    """
+    searched = prefixes()
+    for prefix in searched:
         candidate = prefix / "share" / package / "msg" / f"{name}{suffix}"
         if candidate.is_file():
             return candidate
-    searched = os.pathsep.join(str(p) for p in _prefixes())
     raise UnknownMessageTypeError(
-        f"no definition {package}/msg/{name}{suffix} under AMENT_PREFIX_PATH={searched}"
+        f"no definition {package}/msg/{name}{suffix} under AMENT_PREFIX_PATH "
+        f"({os.environ.get('AMENT_PREFIX_PATH', 'unset')}) nor under the interpreter's "
+        f"prefix {sys.prefix}: searched {os.pathsep.join(map(str, searched))}"
     )
 
 

@@ -103,6 +103,7 @@ class BagReader:
             self._counts: dict[int, int] = {}
             self.profile = ""
             self.library = ""
+            self.has_header = False  # False: nothing after the magic (cut before the header)
             self.recovered = False
             self.recovered_message_count = 0
             self.start_time_ns: int | None = None
@@ -124,6 +125,7 @@ class BagReader:
             if summary is None or summary.statistics is None:
                 return False
             self.profile, self.library = header.profile, header.library
+            self.has_header = True
             self._schemas = dict(summary.schemas)
             self._channels = dict(summary.channels)
             stats = summary.statistics
@@ -169,6 +171,7 @@ class BagReader:
                 self.end_time_ns = t if self.end_time_ns is None else max(self.end_time_ns, t)
             elif type(record).__name__ == "Header":
                 self.profile, self.library = record.profile, record.library
+                self.has_header = True
         self.recovered_message_count = count
 
     # -- queries -------------------------------------------------------------------

@@ -74,6 +74,13 @@ class RotatingBagWriter:
         except OSError as exc:
             raise BagError(f"cannot create recording folder {self.folder}: {exc.strerror}") from exc
 
+    def set_qos(self, topic: str, qos: OfferedQos) -> None:
+        """The QoS recorded for ``topic`` from its next registration in a file on (a topic
+        already registered in the current file keeps its channel)."""
+        self._qos[topic] = qos
+        if self._writer is not None:
+            self._writer.set_qos(topic, qos)
+
     def register_topic(self, topic: str, type_name: str, qos: OfferedQos | None = None) -> None:
         if qos is not None:
             self._qos[topic] = qos

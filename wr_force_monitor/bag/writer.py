@@ -186,6 +186,11 @@ class BagWriter:
             ) from exc
 
     # -- topics ------------------------------------------------------------------
+    def set_qos(self, topic: str, qos: OfferedQos) -> None:
+        """The offered QoS written when ``topic`` is registered (no effect once it is)."""
+        if topic not in self._channels:
+            self._qos[topic] = qos
+
     def register_topic(
         self,
         topic: str,

@@ -13,9 +13,12 @@ from __future__ import annotations
 import argparse
 import json
 import math
+from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from wr_force_monitor.cli.params_option import add_params_argument, params_path
+from wr_force_monitor.cli.progress import add_progress_argument
 from wr_force_monitor.errors import WrForceMonitorError
 
 if TYPE_CHECKING:
@@ -43,7 +46,7 @@ def register(subparsers: Any) -> None:
         ),
     )
     p.add_argument("input", metavar="RUN.mcap", help="recording with the sensor topics")
-    p.add_argument("--params", required=True, metavar="FILE.yaml", help="parameter file")
+    add_params_argument(p)
     p.add_argument("--json", metavar="OUT.json", help="also write the results as JSON")
     p.add_argument(
         "--wheelsets",
@@ -52,6 +55,7 @@ def register(subparsers: Any) -> None:
         help="wheelset ids to assess (default: every wheelset of the vehicle)",
     )
     p.add_argument("--namespace", default="/", help="namespace the sensor topics were recorded in")
+    add_progress_argument(p)
     p.set_defaults(func=run)
 
 
@@ -142,7 +146,9 @@ def _finite(x: float | None) -> float | None:
     return x if x is not None and math.isfinite(x) else None
 
 
-def to_json(path: str, params_path: str, results: list[WheelsetAssessment]) -> dict[str, Any]:
+def to_json(
+    path: str, params_path: str, results: list[WheelsetAssessment], warning: str | None = None
+) -> dict[str, Any]:
     def quantity(q: QuantityAssessment) -> dict[str, Any]:
         return {
             "name": q.name,
@@ -170,6 +176,7 @@ def to_json(path: str, params_path: str, results: list[WheelsetAssessment]) -> d
     return {
         "recording": path,
         "params": params_path,
+        "coefficient_warning": warning,
         "summary": summary_line(results),
         "passed": all(a.passed for a in results),
         "wheelsets": [
@@ -189,16 +196,29 @@ def to_json(path: str, params_path: str, results: list[WheelsetAssessment]) -> d
 # ---------------------------------------------------------------------------
 
 
+@dataclass(frozen=True)
+class Assessment:
+    results: list[WheelsetAssessment]
+    lines: list[str]  # the report's text (without the summary line)
+    coefficient_warning: str | None  # why the coefficients may not fit the vehicle
+
+
 def assess_file(
-    path: str, params_path: str, wheelsets: list[str] | None = None, namespace: str = "/"
-) -> tuple[list[WheelsetAssessment], list[str]]:
+    path: str,
+    params_path: str,
+    wheelsets: list[str] | None = None,
+    namespace: str = "/",
+    progress: bool = False,
+) -> Assessment:
     """The assessments of ``path`` and the report's text lines (without the summary)."""
     from wr_force_monitor.config.params import load_params
     from wr_force_monitor.core.en14363 import En14363Params, assess_estimate, run_limits
     from wr_force_monitor.offline.inputs import load_recording
     from wr_force_monitor.offline.run import estimate_recording
+    from wr_force_monitor.progress import Progress
 
     params = load_params(params_path)
+    warning = params.coefficient_warning()
     vehicle = params.vehicle
     known = [w.id for w in vehicle.wheelsets]
     ids = wheelsets or known
@@ -210,8 +230,11 @@ def assess_file(
         )
     if not Path(path).exists():
         raise AssessError(f"recording {path} does not exist")
+    steps = Progress(2 + len(ids), "assess", "step", enabled=progress)  # read, estimate, per ws
     recording = load_recording(path, params, namespace=namespace, wheelsets=list(ids))
+    steps.update()
     estimates = estimate_recording(params, recording)
+    steps.update()
     safety = params.estimator.safety
     en = En14363Params(window_length_m=safety.window_length_m)
     results: list[WheelsetAssessment] = []
@@ -220,26 +243,35 @@ def assess_file(
         "EN 14363 / UIC 518: 20 Hz low-pass, 2 m sliding means every 0.5 m, percentiles "
         "per section; forces in kN (wheel on rail, track frame), Y/Q field side",
     ]
+    if warning is not None:
+        lines.append(f"warning: {warning}")
     if recording.truncated:
         lines.append("note: the recording was cut short; read up to its last complete chunk")
     for wid in ids:
         ws = vehicle.wheelset(wid)
         a = assess_estimate(estimates[wid], recording.signals[wid].curvature, ws, safety, en)
         results.append(a)
+        steps.update()
         lim = run_limits(ws.static_wheel_load_left_n, ws.static_wheel_load_right_n, safety)
         lines.append("")
         lines += wheelset_lines(a, lim.Q0_L, lim.Q0_R, lim.prudhomme_n)
-    return results, lines
+    steps.close()
+    return Assessment(results, lines, warning)
 
 
 def run(args: argparse.Namespace) -> int:
-    results, lines = assess_file(args.input, args.params, args.wheelsets, args.namespace)
+    params = str(params_path(args))
+    done = assess_file(args.input, params, args.wheelsets, args.namespace, args.progress)
+    results, lines = done.results, done.lines
     lines.append("")
     lines.append(summary_line(results))
     if args.json:
         out = Path(args.json)
         try:
-            out.write_text(json.dumps(to_json(args.input, args.params, results), indent=2) + "\n")
+            out.write_text(
+                json.dumps(to_json(args.input, params, results, done.coefficient_warning), indent=2)
+                + "\n"
+            )
         except OSError as exc:
             raise AssessError(f"--json: cannot write {out}: {exc.strerror}") from exc
         lines.append(f"results written to {out}")

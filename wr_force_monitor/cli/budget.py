@@ -59,7 +59,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.cli.simulate import check_duration
+    from wr_force_monitor.cli.simulate import check_duration, vehicle_path
     from wr_force_monitor.errors import ConfigError
     from wr_force_monitor.evaluation.force_budget import (
         budget_table,
@@ -72,12 +72,13 @@ def run(args: argparse.Namespace) -> int:
 
     check_duration(args)
     scenario = load_scenario(args.scenario)
-    ids = [w.wid for w in load_reference_vehicle(args.vehicle, scenario.topology).wheelsets]
+    vehicle = vehicle_path(args)
+    ids = [w.wid for w in load_reference_vehicle(vehicle, scenario.topology).wheelsets]
     for wid in (args.wheelset or []) + ([args.plot_wheelset] if args.plot_wheelset else []):
         if wid not in ids:  # before the run, not after it
             raise ConfigError(f"wheelset {wid!r}: not in this run (wheelsets: {', '.join(ids)})")
-    show = sys.stderr.isatty() if args.progress is None else bool(args.progress)
-    budget = run_force_budget(scenario, args.vehicle, args.duration, progress=show)
+    show = True if args.progress is None else bool(args.progress)
+    budget = run_force_budget(scenario, vehicle, args.duration, progress=show)
     if args.summary:
         print(summary_table(budget, args.section), file=sys.stdout)
     else:

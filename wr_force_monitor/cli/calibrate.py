@@ -6,6 +6,8 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from wr_force_monitor.cli.progress import add_progress_argument
+
 DESCRIPTION = """\
 Least-squares fit of the surrogate corrections (H, Q outer, Q inner) and then of
 the distribution coefficients (paper family: non-canted and canted sets; creep
@@ -40,6 +42,7 @@ def register(subparsers: Any) -> None:
         help="distribution model the written file selects (default: the base file's)",
     )
     p.add_argument("--csv-map", type=Path, default=None, help="column map for CSV exports")
+    add_progress_argument(p)
     p.set_defaults(func=run)
 
 
@@ -51,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
     from wr_force_monitor.evaluation.csv_import import load_csv_map
 
     csv_map = load_csv_map(args.csv_map) if args.csv_map else None
-    loaded = workflow.load(args.params, args.runs, csv_map)
+    loaded = workflow.load(args.params, args.runs, csv_map, progress=args.progress)
     result = workflow.calibrate_runs(
         loaded.runs,
         loaded.params,

@@ -4,9 +4,16 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 from pathlib import Path
 from typing import Any
+
+from wr_force_monitor.config.files import (
+    DEFAULT_PARAMS,
+    PAPER_PARAMS,
+    REFERENCE_VEHICLE,
+    SCENARIOS,
+    config_path,
+)
 
 DESCRIPTION = """\
 Simulates the calibration grid, the paper's scenarios S1-S4 and held-out runs
@@ -15,16 +22,19 @@ calibrates on the grid, compares the paper's distribution family with the creep
 model (global and per-wheelset coefficients) on the held-out runs, evaluates
 S1-S4 and the held-out runs, and writes OUT/calibrated.yaml,
 OUT/evaluation.json and OUT/report.html. Without the reference model it runs
-the estimator over the bundled recording and prints a per-wheelset summary."""
+the estimator over the bundled recording and prints a per-wheelset summary.
 
+OUT is out/demo (out/demo-quick with --quick, so that the quick campaign never
+touches the full one's runs and calibrated file). The package's files are the
+defaults (the repository's config/ in a checkout, else the installed share
+directory): --params config/ita_tram_paper.yaml (the base whose correction
+bases are calibrated), --vehicle config/ita_tram_reference_model.yaml,
+--scenarios config/scenarios. `make calibrated-config` copies the full demo's
+OUT/calibrated.yaml to config/ita_tram.yaml, the file shipped as the default."""
 
-def _default_path(*parts: str) -> Path:
-    here = Path(__file__).resolve().parents[2]
-    for root in (Path.cwd(), here, Path(sys.prefix) / "share" / "wr_force_monitor"):
-        p = root.joinpath(*parts)
-        if p.exists():
-            return p
-    return Path(*parts)
+#: Output folders of the full and the quick campaign.
+DEFAULT_OUT = Path("out/demo")
+QUICK_OUT = Path("out/demo-quick")
 
 
 def register(subparsers: Any) -> None:
@@ -34,8 +44,21 @@ def register(subparsers: Any) -> None:
         description=DESCRIPTION,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    p.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
-    p.add_argument("--params", type=Path, default=None, help="base parameter file")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help=f"output folder (default: {DEFAULT_OUT}, with --quick {QUICK_OUT})",
+    )
+    p.add_argument(
+        "--params", type=Path, default=None, help=f"base parameter file (default: {PAPER_PARAMS})"
+    )
+    p.add_argument(
+        "--vehicle",
+        type=Path,
+        default=None,
+        help=f"reference model's vehicle file (default: {REFERENCE_VEHICLE})",
+    )
     p.add_argument("--scenarios", type=Path, default=None, help="folder with S1-S4 and grid.yaml")
     p.add_argument("--fresh", action="store_true", help="simulate every run again")
     p.add_argument("--quick", action="store_true", help="a tiny campaign (smoke test, ~1 min)")
@@ -62,10 +85,12 @@ def run(args: argparse.Namespace) -> int:
     from wr_force_monitor.evaluation.campaign import simulated_campaign, simulator_available
     from wr_force_monitor.evaluation.demo import recording_demo, run_campaign
 
-    params_path = args.params or _default_path("config", "ita_tram.yaml")
-    scenario_dir = args.scenarios or _default_path("config", "scenarios")
+    params_path = args.params or config_path(PAPER_PARAMS)
+    vehicle_path = args.vehicle or config_path(REFERENCE_VEHICLE)
+    scenario_dir = args.scenarios or config_path(SCENARIOS)
+    out_dir = args.out or (QUICK_OUT if args.quick else DEFAULT_OUT)
     if args.no_simulation or not simulator_available():
-        print(recording_demo(params_path))
+        print(recording_demo(args.params or config_path(DEFAULT_PARAMS)))
         print()
         print(
             "Note: this is the estimator alone on a recording without reference forces. The full "
@@ -78,7 +103,7 @@ def run(args: argparse.Namespace) -> int:
     # with several workers, one bar over runs; per-run bars only when simulating one at a time
     specs = simulated_campaign(
         scenario_dir,
-        params_path,
+        vehicle_path,
         quick=args.quick,
         progress=not args.no_progress and args.jobs == 1,
     )
@@ -87,7 +112,7 @@ def run(args: argparse.Namespace) -> int:
     outcome = run_campaign(
         specs,
         params_path,
-        args.out,
+        out_dir,
         fresh=args.fresh,
         progress=not args.no_progress,
         jobs=args.jobs,

@@ -6,6 +6,9 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from wr_force_monitor.cli.params_option import add_params_argument, params_path
+from wr_force_monitor.cli.progress import add_progress_argument
+
 DESCRIPTION = """\
 Runs the estimator over the sensor topics of each run (as replay does) and
 compares uncorrected and corrected estimates with the reference forces per
@@ -25,7 +28,7 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "runs", nargs="+", type=Path, metavar="RUN", help=".mcap recording or .csv export"
     )
-    p.add_argument("--params", required=True, type=Path, help="parameter file (YAML)")
+    add_params_argument(p)
     p.add_argument("--json", type=Path, default=None, help="write the metrics as JSON")
     p.add_argument(
         "--plots", type=Path, default=None, help="write PNG figures and report.html here"
@@ -44,6 +47,7 @@ def register(subparsers: Any) -> None:
         help="zero-phase low-pass of reference and estimate before the metrics "
         "(e.g. 20, as EN 14363; default: raw signals as the paper)",
     )
+    add_progress_argument(p)
     p.set_defaults(func=run)
 
 
@@ -59,11 +63,13 @@ def run(args: argparse.Namespace) -> int:
     if args.plots:  # before the work: a missing [report] extra is said at once
         from wr_force_monitor.evaluation.report import write_report
     csv_map = load_csv_map(args.csv_map) if args.csv_map else None
-    loaded = workflow.load(args.params, args.runs, csv_map)
+    loaded = workflow.load(
+        params_path(args), args.runs, csv_map, command="evaluate", progress=args.progress
+    )
     if not args.skip_start_s >= 0.0:
         raise InputDataError(f"--skip-start-s = {args.skip_start_s} must be >= 0")
     evaluations = workflow.evaluate_runs(
-        loaded.runs, loaded.params, args.skip_start_s, args.lowpass_hz
+        loaded.runs, loaded.params, args.skip_start_s, args.lowpass_hz, progress=args.progress
     )
     print(format_tables(evaluations))
     if args.json:
@@ -71,7 +77,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {args.json}")
     if args.plots:
         html = write_report(
-            args.plots, evaluations, loaded.params, title="wr-force-monitor evaluate"
+            args.plots,
+            evaluations,
+            loaded.params,
+            title="wr-force-monitor evaluate",
+            progress=args.progress,
         )
         print(f"wrote figures and {html}")
     return 0

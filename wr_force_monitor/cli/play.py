@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from typing import Any
 
 from wr_force_monitor.cli.progress import add_progress_argument, message_progress
@@ -34,11 +35,11 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.ros.play import play_session
+    from wr_force_monitor.ros.play import play_session, rate_shortfall
 
     bar, progress = message_progress(args, "play")
     try:
-        count = play_session(
+        result = play_session(
             args.input,
             ros_args=args.ros_args,
             rate=args.rate,
@@ -49,5 +50,11 @@ def run(args: argparse.Namespace) -> int:
         )
     finally:
         bar.close()
-    print(f"play: {count} messages published from {args.input}")
+    print(
+        f"play: {result.published} messages published from {args.input} "
+        f"({result.recorded_s:.2f} s of recording in {result.wall_s:.2f} s)"
+    )
+    shortfall = rate_shortfall(result, args.rate)
+    if shortfall is not None:
+        print(f"wr-force-monitor play: warning: {shortfall}", file=sys.stderr)
     return 0

@@ -1,31 +1,25 @@
-"""The ``--progress`` option and message-count progress bar shared by the long commands."""
+"""The ``--progress/--no-progress`` option and message-count progress of the long commands."""
 
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Callable
-from typing import Any
+
+from wr_force_monitor.progress import Progress
 
 
 def add_progress_argument(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--progress",
         action=argparse.BooleanOptionalAction,
-        default=None,
-        help="progress bar (default: when stderr is a terminal)",
+        default=True,
+        help="progress on stderr: a bar on a terminal, a line every 10 s in a log (default: on)",
     )
 
 
-def message_progress(args: argparse.Namespace, desc: str) -> tuple[Any, Callable[[int, int], None]]:
-    """A tqdm bar (close it when done) and the (done, total) callback that moves it."""
-    from tqdm import tqdm
-
-    show = sys.stderr.isatty() if args.progress is None else bool(args.progress)
-    bar = tqdm(total=0, unit="msg", unit_scale=True, desc=desc, disable=not show)
-
-    def progress(done: int, total: int) -> None:
-        bar.total = total
-        bar.update(done - bar.n)
-
-    return bar, progress
+def message_progress(
+    args: argparse.Namespace, desc: str
+) -> tuple[Progress, Callable[[int, int], None]]:
+    """A progress display (close it when done) and the (done, total) callback that moves it."""
+    bar = Progress(None, desc, "msg", enabled=bool(args.progress), scale_unit=True)
+    return bar, bar.update_to

@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from wr_force_monitor.cli.params_option import add_params_argument, load_checked, params_path
 from wr_force_monitor.cli.progress import add_progress_argument, message_progress
 
 
@@ -22,7 +23,7 @@ def register(subparsers: Any) -> None:
         ),
     )
     p.add_argument("input", metavar="IN.mcap", help="recording with the sensor topics")
-    p.add_argument("--params", required=True, metavar="FILE.yaml", help="parameter file")
+    add_params_argument(p)
     p.add_argument("-o", "--output", required=True, metavar="OUT.mcap", help="file to write")
     p.add_argument("--namespace", default="/", help="namespace the sensor topics were recorded in")
     add_progress_argument(p)
@@ -30,10 +31,9 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.config.params import load_params
     from wr_force_monitor.offline.replay import replay_file
 
-    params = load_params(args.params)
+    params = load_checked(params_path(args), "replay")
     bar, progress = message_progress(args, "replay")
 
     try:

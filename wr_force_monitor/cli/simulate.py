@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import argparse
 import sys
+from pathlib import Path
 from typing import Any
 
-DEFAULT_VEHICLE = "config/ita_tram.yaml"
+from wr_force_monitor.config.files import REFERENCE_VEHICLE, config_path
 
 
 def add_run_arguments(parser: argparse.ArgumentParser) -> None:
@@ -14,9 +15,9 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file")
     parser.add_argument(
         "--vehicle",
-        default=DEFAULT_VEHICLE,
+        default=None,
         metavar="FILE",
-        help=f"vehicle parameter file (default: {DEFAULT_VEHICLE})",
+        help=f"the reference model's vehicle file (default: the package's config/{REFERENCE_VEHICLE})",
     )
     parser.add_argument(
         "--duration",
@@ -26,6 +27,12 @@ def add_run_arguments(parser: argparse.ArgumentParser) -> None:
         help="simulated seconds (default: the scenario's, or until the first "
         "wheelset leaves the layout)",
     )
+
+
+def vehicle_path(args: argparse.Namespace) -> Path:
+    """``--vehicle``, or the package's reference-model vehicle file."""
+    given: str | None = args.vehicle
+    return Path(given) if given is not None else config_path(REFERENCE_VEHICLE)
 
 
 def check_duration(args: argparse.Namespace) -> None:
@@ -59,8 +66,9 @@ def run(args: argparse.Namespace) -> int:
 
     check_duration(args)
     scenario = load_scenario(args.scenario)
+    vehicle = vehicle_path(args)
     summary = simulate(
-        scenario, args.vehicle, args.output, progress=not args.no_progress, duration_s=args.duration
+        scenario, vehicle, args.output, progress=not args.no_progress, duration_s=args.duration
     )
     print(
         f"{summary.scenario}: {summary.simulated_s:.2f} s simulated in {summary.wall_s:.1f} s "

@@ -1,4 +1,4 @@
-"""The node's parameter file (``wr_force_monitor: ros__parameters:``) -> dataclasses.
+"""The node's parameter file (``/**: ros__parameters:``) -> dataclasses.
 
 One schema for the onboard node, replay, calibrate and evaluate; see
 docs/parameters.md for every key. :func:`load_params` refuses a bad file
@@ -20,6 +20,12 @@ from typing import Any, TypeVar
 
 import yaml
 
+from wr_force_monitor.config.provenance import (
+    Provenance,
+    coefficient_warning,
+    provenance_mapping,
+    read_provenance,
+)
 from wr_force_monitor.config.reader import Problems, Section, load_yaml_mapping, ros_parameters
 from wr_force_monitor.core.corrections import CorrectionParams, CorrectionSet
 from wr_force_monitor.core.distribution import (
@@ -49,6 +55,10 @@ from wr_force_monitor.interface import (
     resolve,
 )
 from wr_force_monitor.interface import topic as topic_of
+
+#: The key written files give the node's block: any node name, any namespace (a fleet runs
+#: one node per vehicle namespace, each with the same file).
+WILDCARD_KEY = "/**"
 
 
 @dataclass(frozen=True)
@@ -127,10 +137,15 @@ class MonitorParams:
     extra_blocks: dict[str, Any]  # other nodes' blocks of the same file, kept verbatim
     node: NodeParams = NodeParams()
     plausibility: PlausibilityParams = PlausibilityParams()
+    provenance: Provenance | None = None  # where the coefficients come from (None: not said)
 
     @property
     def vehicle(self) -> VehicleParams:
         return self.estimator.vehicle
+
+    def coefficient_warning(self) -> str | None:
+        """Why the coefficients may not fit the vehicle in the file; None when calibrated for it."""
+        return coefficient_warning(self.provenance, self.vehicle, self.source)
 
 
 def wheelset_topics(
@@ -463,6 +478,7 @@ def params_from_mapping(
     safety = read_safety(root.section("safety", optional=True))
     recorder = _recorder(root.section("recorder", optional=True))
     plausibility = _plausibility(root.section("plausibility", optional=True))
+    provenance = read_provenance(root.section("provenance", optional=True))
     node = NodeParams(
         alarm_period_s=root.number("alarm_period_s", NodeParams.alarm_period_s, gt=0.0, le=3600.0),
         check_period_s=root.number("check_period_s", NodeParams.check_period_s, gt=0.0, le=60.0),
@@ -488,6 +504,7 @@ def params_from_mapping(
         extra_blocks=dict(extra_blocks or {}),
         node=node,
         plausibility=plausibility,
+        provenance=provenance,
     )
 
 
@@ -496,7 +513,7 @@ def load_params(path: str | Path) -> MonitorParams:
     source = str(path)
     data = load_yaml_mapping(path)
     params = ros_parameters(data, NODE_NAME, source)
-    extra = {k: v for k, v in data.items() if k not in (NODE_NAME, f"/{NODE_NAME}", "/**")}
+    extra = {k: v for k, v in data.items() if k not in (NODE_NAME, f"/{NODE_NAME}", WILDCARD_KEY)}
     return params_from_mapping(params, source, extra)
 
 
@@ -594,7 +611,7 @@ def params_to_mapping(p: MonitorParams, original: dict[str, Any] | None = None) 
             k: _distribution_dict(ds) for k, ds in e.distribution.per_wheelset.items()
         }
     s = e.safety
-    return {
+    out: dict[str, Any] = {
         "alarm_period_s": p.node.alarm_period_s,
         "check_period_s": p.node.check_period_s,
         "allow_runtime_safety_changes": p.node.allow_runtime_safety_changes,
@@ -612,13 +629,16 @@ def params_to_mapping(p: MonitorParams, original: dict[str, Any] | None = None) 
             "topics": list(p.recorder.topics),
         },
     }
+    if p.provenance is not None:
+        out["provenance"] = provenance_mapping(p.provenance)
+    return out
 
 
 def params_to_yaml(
     p: MonitorParams, original: dict[str, Any] | None = None, header: str = ""
 ) -> str:
-    """A complete parameter file text (all blocks of the original file kept)."""
-    doc: dict[str, Any] = {NODE_NAME: {"ros__parameters": params_to_mapping(p, original)}}
+    """A complete parameter file text (all blocks of the original file kept), keyed ``/**``."""
+    doc: dict[str, Any] = {WILDCARD_KEY: {"ros__parameters": params_to_mapping(p, original)}}
     doc.update(p.extra_blocks)
     text = yaml.safe_dump(doc, sort_keys=False, default_flow_style=None, width=100)
     return (header.rstrip() + "\n" if header else "") + text

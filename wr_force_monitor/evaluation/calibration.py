@@ -33,7 +33,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 
+from wr_force_monitor import __version__
 from wr_force_monitor.config.params import MonitorParams, with_estimator
+from wr_force_monitor.config.provenance import CALIBRATED, Provenance, vehicle_sha256
 from wr_force_monitor.core.corrections import CorrectionParams, CorrectionSet
 from wr_force_monitor.core.distribution import (
     DISTRIBUTION_MODELS,
@@ -344,10 +346,25 @@ def calibrate(
         default=default_ds,
         per_wheelset=per_ds,
     )
-    params = with_estimator(base, corrections=new_cp, distribution=new_dp)
+    params = calibrated_for(
+        with_estimator(base, corrections=new_cp, distribution=new_dp),
+        [r.name for r in runs],
+        "calibrate",
+    )
     return CalibrationResult(
         params, tuple(fits), tuple(skipped), tuple(r.name for r in runs), tuple(fitted)
     )
+
+
+def calibrated_for(params: MonitorParams, runs: Sequence[str], how: str) -> MonitorParams:
+    """``params`` with a provenance block: calibrated on ``runs`` for its vehicle block, by ``how``."""
+    provenance = Provenance(
+        coefficients=CALIBRATED,
+        source=f"wr-force-monitor {__version__} {how}",
+        vehicle_sha256=vehicle_sha256(params.vehicle),
+        calibrated_on=tuple(runs),
+    )
+    return replace(params, provenance=provenance)
 
 
 def with_correction_basis(

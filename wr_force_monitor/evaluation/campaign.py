@@ -26,6 +26,7 @@ from typing import Any
 import yaml
 
 from wr_force_monitor.errors import InputDataError
+from wr_force_monitor.progress import Progress
 
 ROLES = ("grid", "paper", "held_out")
 
@@ -81,18 +82,13 @@ def ensure_runs(
         log(f"reusing {reused} simulated run(s) in {runs_dir} (unchanged scenario hash)")
     if todo:
         log(f"simulating {len(todo)} run(s) into {runs_dir}")
-    bar: Any = None
-    if progress and todo:
-        from tqdm import tqdm
-
-        bar = tqdm(total=len(todo), unit="run", desc="runs", position=0)
+    bar = Progress(len(todo), "runs", "run", enabled=progress and bool(todo))
 
     def finish(spec: RunSpec) -> None:
         path = out[spec.name]
         os.replace(path.with_suffix(".mcap.part"), path)
         (runs_dir / f"{spec.name}.sha256").write_text(spec.fingerprint + "\n", encoding="utf-8")
-        if bar is not None:
-            bar.update(1)
+        bar.update(1)
 
     try:
         if jobs > 1 and len(todo) > 1:
@@ -115,8 +111,7 @@ def ensure_runs(
                 spec.make(out[spec.name].with_suffix(".mcap.part"))
                 finish(spec)
     finally:
-        if bar is not None:
-            bar.close()
+        bar.close()
     return out
 
 
@@ -211,21 +206,15 @@ def _merge(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
 
 
 def reference_vehicle_text(vehicle_path: Path) -> str:
-    """What of a parameter file the reference model reads, in a canonical form (for hashing).
+    """What of the vehicle file (and the parameter file it names) the reference model reads.
 
-    The node block's ``vehicle`` section and every other block (the reference
-    model's own); comments, the estimator's coefficients, limits and topics do
-    not change a simulation and so do not invalidate simulated runs.
+    The estimator block's ``vehicle`` section and the model's own block, in a
+    canonical form (for hashing): comments, the estimator's coefficients, limits
+    and topics do not change a simulation and so do not invalidate simulated runs.
     """
-    from wr_force_monitor.interface import NODE_NAME
+    from wr_force_monitor.sim.vehicle_model import reference_blocks
 
-    data = yaml.safe_load(vehicle_path.read_text(encoding="utf-8"))
-    if not isinstance(data, dict):
-        raise InputDataError(f"{vehicle_path}: must be a YAML mapping")
-    node = data.get(NODE_NAME, {})
-    vehicle = node.get("ros__parameters", {}).get("vehicle") if isinstance(node, dict) else None
-    relevant = {"vehicle": vehicle, **{k: v for k, v in data.items() if k != NODE_NAME}}
-    return yaml.safe_dump(relevant, sort_keys=True)
+    return reference_blocks(vehicle_path).canonical_text()
 
 
 def simulator_available() -> bool:

@@ -26,6 +26,7 @@ from wr_force_monitor.evaluation.calibration import (
     EXTENDED_VERTICAL_BASIS,
     CalibrationResult,
     calibrate,
+    calibrated_for,
     fit_table,
     global_only,
     with_correction_basis,
@@ -44,6 +45,7 @@ from wr_force_monitor.evaluation.summary import (
     worst,
 )
 from wr_force_monitor.evaluation.tables import format_tables
+from wr_force_monitor.progress import progress_iter
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 DEMO_RECORDING = PACKAGE_DIR / "data" / "demo_curve.mcap"
@@ -66,11 +68,7 @@ class DemoOutcome:
 
 
 def _progress(items: Sequence[Any], desc: str, enabled: bool) -> Any:
-    if not enabled:
-        return items
-    from tqdm import tqdm
-
-    return tqdm(items, desc=desc, unit="run")
+    return progress_iter(items, desc, "run", enabled=enabled)
 
 
 def candidates(result: CalibrationResult, suffix: str = "") -> dict[str, MonitorParams]:
@@ -143,13 +141,20 @@ def run_campaign(
     for name, (s, _, _) in scores.items():
         if math.isfinite(s) and s > scores[chosen][0]:
             chosen = name
-    params = pool[chosen]
+    params = calibrated_for(
+        pool[chosen],
+        [s.name for s in grid],
+        f"demo ({chosen}; chosen on held-out runs {', '.join(s.name for s in held)})",
+    )
     say(candidate_table(scores, chosen))
     say()
     calibrated = out_dir / "calibrated.yaml"
     header = "\n".join(
         [
-            "# Written by `wr-force-monitor demo` (docs/evaluation.md).",
+            "# Written by `wr-force-monitor demo` (docs/evaluation.md); `make calibrated-config`",
+            "# copies it to config/ita_tram.yaml. Comments on every key: the base file and",
+            "# docs/parameters.md.",
+            f"# Base parameters: {params_path.name}",
             f"# Calibrated on: {', '.join(s.name for s in grid)}",
             f"# Chosen on held-out runs ({', '.join(s.name for s in held)}): {chosen}",
         ]

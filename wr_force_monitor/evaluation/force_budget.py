@@ -19,7 +19,6 @@ Side file: one CSV row per sample (``write_csv``); figure in
 
 from __future__ import annotations
 
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -31,6 +30,7 @@ from wr_force_monitor.core.balance import wheelset_balance
 from wr_force_monitor.core.suspension import primary_forces
 from wr_force_monitor.errors import ConfigError
 from wr_force_monitor.evaluation.sections import section_masks
+from wr_force_monitor.progress import Progress
 from wr_force_monitor.sim.force_budget import (
     NEGLECTED,
     TARGETS,
@@ -42,6 +42,7 @@ from wr_force_monitor.sim.force_budget import (
 )
 from wr_force_monitor.sim.runner import prepare
 from wr_force_monitor.sim.scenario import Scenario
+from wr_force_monitor.sim.vehicle_model import reference_blocks
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -116,19 +117,16 @@ def run_force_budget(
     duration_s: float | None = None,
     progress: bool = False,
 ) -> ForceBudget:
-    """Simulate ``scenario`` and keep the force budget of every sample (tqdm bar on stderr)."""
-    params = load_params(vehicle_path)
+    """Simulate ``scenario`` and keep the force budget of every sample (progress on stderr).
+
+    ``vehicle_path`` is the reference model's vehicle file; the nominal geometry is that of
+    the estimator's parameter file it names (its ``vehicle_file``).
+    """
+    params = load_params(reference_blocks(vehicle_path).paths[-1])
     geometry = nominal_geometry(params)
     sim = prepare(scenario, vehicle_path, duration_s=duration_s)
-    from tqdm import tqdm
-
-    with tqdm(
-        total=round(sim.duration_s, 3),
-        unit="sim s",
-        file=sys.stderr,
-        desc=f"{scenario.name} budget",
-        disable=not progress,
-        bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
+    with Progress(
+        round(sim.duration_s, 3), f"{scenario.name} budget", "sim s", enabled=progress
     ) as bar:
         blocks = list(budget_blocks(sim, geometry, bar.update))
     wheelsets = tuple(w.wid for w in sim.vehicle.wheelsets)

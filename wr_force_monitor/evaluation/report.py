@@ -12,6 +12,7 @@ from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.evaluation.compare import RunEvaluation
 from wr_force_monitor.evaluation.plots import run_figures
 from wr_force_monitor.evaluation.tables import format_tables
+from wr_force_monitor.progress import progress_iter
 
 STYLE = """
 body { font-family: sans-serif; margin: 2em; max-width: 1250px; color: #222; }
@@ -42,6 +43,7 @@ def write_report(
     sections: Sequence[ReportSection] = (),
     figure_runs: Sequence[str] | None = None,
     intro: str = "",
+    progress: bool = False,
 ) -> Path:
     """PNGs of the chosen runs (all by default) into ``directory`` and ``directory/report.html``."""
     directory.mkdir(parents=True, exist_ok=True)
@@ -66,9 +68,9 @@ def write_report(
     )
     parts.append(f"<pre>{html.escape(format_tables(evaluations))}</pre>")
     chosen = set(figure_runs) if figure_runs is not None else {e.name for e in evaluations}
-    for ev in evaluations:
-        if ev.name not in chosen:
-            continue
+    for ev in progress_iter(
+        [e for e in evaluations if e.name in chosen], "figures", "run", enabled=progress
+    ):
         parts.append(f"<h2>Run {html.escape(ev.name)}</h2>")
         if ev.scenario:
             desc = ", ".join(f"{k} = {v}" for k, v in sorted(ev.scenario.items()) if len(v) < 80)

@@ -2,13 +2,14 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Sequence
 from pathlib import Path
 
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.evaluation.csv_import import CsvMap, load_csv_run
 from wr_force_monitor.evaluation.runs import RunData, load_mcap_run
+from wr_force_monitor.progress import progress_iter
 
 
 def load_run(path: Path, params: MonitorParams, csv_map: CsvMap | None = None) -> RunData:
@@ -22,9 +23,15 @@ def load_run(path: Path, params: MonitorParams, csv_map: CsvMap | None = None) -
 
 
 def load_runs(
-    paths: Iterable[Path], params: MonitorParams, csv_map: CsvMap | None = None
+    paths: Sequence[Path],
+    params: MonitorParams,
+    csv_map: CsvMap | None = None,
+    *,
+    progress: bool = False,
 ) -> list[RunData]:
-    runs = [load_run(p, params, csv_map) for p in paths]
+    runs = [
+        load_run(p, params, csv_map) for p in progress_iter(paths, "load", "run", enabled=progress)
+    ]
     names = [r.name for r in runs]
     dup = sorted({n for n in names if names.count(n) > 1})
     if dup:

@@ -19,6 +19,7 @@ from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S, RunEvaluat
 from wr_force_monitor.evaluation.csv_import import CsvMap
 from wr_force_monitor.evaluation.runs import RunData
 from wr_force_monitor.evaluation.sources import load_runs
+from wr_force_monitor.progress import progress_iter
 
 
 def ensure_ament_prefix() -> None:
@@ -49,9 +50,21 @@ class LoadedRuns:
     runs: list[RunData]
 
 
-def load(params_path: Path, run_paths: Sequence[Path], csv_map: CsvMap | None) -> LoadedRuns:
+def load(
+    params_path: Path,
+    run_paths: Sequence[Path],
+    csv_map: CsvMap | None,
+    command: str = "",
+    *,
+    progress: bool = False,
+) -> LoadedRuns:
+    """The parameter file and the runs; with ``command``, warns as that command when the
+    file's coefficients were not calibrated for its vehicle."""
     params = load_params(params_path)
-    return LoadedRuns(params, load_runs(run_paths, params, csv_map))
+    warning = params.coefficient_warning() if command else None
+    if warning is not None:
+        print(f"wr-force-monitor {command}: warning: {warning}", file=sys.stderr)
+    return LoadedRuns(params, load_runs(run_paths, params, csv_map, progress=progress))
 
 
 def calibrate_runs(
@@ -69,5 +82,10 @@ def evaluate_runs(
     params: MonitorParams,
     skip_start_s: float = DEFAULT_SKIP_START_S,
     lowpass_hz: float | None = None,
+    *,
+    progress: bool = False,
 ) -> list[RunEvaluation]:
-    return [evaluate_run(r, params, skip_start_s, lowpass_hz) for r in runs]
+    return [
+        evaluate_run(r, params, skip_start_s, lowpass_hz)
+        for r in progress_iter(runs, "evaluate", "run", enabled=progress)
+    ]

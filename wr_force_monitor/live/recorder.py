@@ -11,6 +11,12 @@ the node's callbacks only append to a bounded queue (``recorder.queue_length``
 messages). When the writer falls behind and the queue is full, the oldest
 queued message is dropped (counted, reported as WARN): the estimator is never
 held up by the disk.
+
+An input topic is recorded with the QoS its publisher offered (as ``ros2 bag
+record`` does, so that ``play`` re-offers it): ``offered_qos`` is asked once, at
+the topic's first recorded message, when discovery has matched the publisher;
+the node's own subscription profile stays the fallback. The answer is handed to
+the writer thread with that message (the writer is only touched by its thread).
 """
 
 from __future__ import annotations
@@ -19,7 +25,7 @@ import os
 import threading
 import time
 from collections import deque
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
 from wr_force_monitor.bag.errors import BagError
@@ -68,8 +74,12 @@ class NodeRecorder:
         metadata: Mapping[str, Mapping[str, str]] | None = None,
         *,
         opener: Opener | None = None,
+        offered_qos: Callable[[str], OfferedQos | None] | None = None,
     ) -> None:
         self.params = params
+        self._offered_qos = offered_qos
+        self._asked: set[str] = set()  # topics whose publisher's QoS was asked for
+        self._pending_qos: dict[str, OfferedQos] = {}  # asked, not yet given to the writer
         self.topics = topics if params.enabled else set()
         self.error: str | None = None
         self.messages = 0  # written
@@ -130,6 +140,11 @@ class NodeRecorder:
         """Queue one already serialized message if its topic is recorded."""
         # Hot path (every recorded message): one membership test and an append.
         if topic in self.topics and self.error is None:
+            if self._offered_qos is not None and topic not in self._asked:
+                self._asked.add(topic)
+                qos = self._offered_qos(topic)
+                if qos is not None:
+                    self._pending_qos[topic] = qos  # applied by the writer thread
             self._put((topic, type_name, data, log_time_ns, publish_time_ns))
 
     def _write_loop(self) -> None:
@@ -146,6 +161,10 @@ class NodeRecorder:
             if self.error is not None:
                 continue  # stopped by an error: discard what is still queued
             try:
+                if self._pending_qos:
+                    qos = self._pending_qos.pop(topic, None)
+                    if qos is not None:
+                        w.set_qos(topic, qos)
                 if type_name is None:
                     w.write(topic, data, log_ns)
                 else:

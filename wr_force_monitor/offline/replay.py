@@ -23,7 +23,7 @@ and compare).
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -35,6 +35,7 @@ from wr_force_monitor.bag.writer import BagWriter
 from wr_force_monitor.cdr.diagnostics import DIAGNOSTIC_ARRAY, DiagnosticArrayEncoder
 from wr_force_monitor.cdr.fixed_layout import FixedLayout, joint_state_layout, wrench_stamped_layout
 from wr_force_monitor.config.params import MonitorParams
+from wr_force_monitor.config.provenance import PROVENANCE, file_sha256, output_provenance
 from wr_force_monitor.core.estimator import WheelsetEstimate, limits_for
 from wr_force_monitor.core.safety import STALE
 from wr_force_monitor.interface import (
@@ -222,8 +223,10 @@ def replay_recording(
     *,
     progress: Progress | None = None,
     compression: str = "zstd",
+    metadata: Mapping[str, Mapping[str, str]] | None = None,
 ) -> ReplaySummary:
-    """Write the node's outputs for an already estimated recording."""
+    """Write the node's outputs for an already estimated recording (``metadata``: MCAP
+    metadata records, e.g. the provenance ``replay_file`` writes)."""
     blocks: list[_Block] = []
     # (stamp, statuses) of the alarms topic; /diagnostics gets the same statuses
     alarms: list[tuple[int, StatusList]] = []
@@ -298,7 +301,7 @@ def replay_recording(
     types = [b.layout.type_name for b in blocks] + [DIAGNOSTIC_ARRAY, DIAGNOSTIC_ARRAY]
     sizes = [b.layout.size for b in blocks]
     written = 0
-    with BagWriter(out_path, compression=compression, qos=qos) as w:
+    with BagWriter(out_path, compression=compression, qos=qos, metadata=metadata) as w:
         for b in blocks:
             w.register_topic(b.topic, b.layout.type_name)
         if extras:
@@ -359,7 +362,18 @@ def replay_file(
         raise InputDataError(f"output {out_path} must not be the input recording")
     rec = load_recording(in_path, params, namespace=namespace)
     estimates = estimate_recording(params, rec)
-    return replay_recording(rec, estimates, params, out_path, progress=progress)
+    provenance = output_provenance(
+        "replay",
+        params.source,
+        params.provenance,
+        params.coefficient_warning(),
+        input=str(Path(in_path).resolve()),
+        input_sha256=file_sha256(in_path),
+        namespace=namespace,
+    )
+    return replay_recording(
+        rec, estimates, params, out_path, progress=progress, metadata={PROVENANCE: provenance}
+    )
 
 
 __all__ = [

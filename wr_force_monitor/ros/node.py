@@ -41,6 +41,7 @@ from wr_force_monitor.cdr.diagnostics import DIAGNOSTIC_ARRAY, DiagnosticArrayEn
 from wr_force_monitor.cdr.fixed_layout import FixedLayout, joint_state_layout, wrench_stamped_layout
 from wr_force_monitor.cdr.inputs import raw_stamp_ns
 from wr_force_monitor.config.params import MonitorParams
+from wr_force_monitor.config.provenance import PROVENANCE, output_provenance
 from wr_force_monitor.config.ros_params import (
     NODE_PARAMETERS,
     is_schema_parameter,
@@ -86,6 +87,32 @@ INPUT_QOS_PROFILE = QoSProfile(  # type: ignore[no-untyped-call]
     reliability=ReliabilityPolicy.BEST_EFFORT,
     durability=DurabilityPolicy.VOLATILE,
 )
+
+
+def offered_qos(profile: QoSProfile, fallback: OfferedQos) -> OfferedQos:
+    """A discovered publisher's profile as the recorder writes it (rosbag2's names).
+
+    Discovery carries reliability and durability but not the history depth (it reads
+    0): then the history and depth are the fallback's.
+    """
+
+    def name(policy: Any, allowed: tuple[str, ...], default: str) -> Any:
+        text = str(getattr(policy, "name", "")).lower()
+        return text if text in allowed else default
+
+    known_depth = int(profile.depth) > 0
+    return OfferedQos(
+        history=name(profile.history, ("keep_last", "keep_all"), fallback.history)
+        if known_depth
+        else fallback.history,
+        depth=int(profile.depth) if known_depth else fallback.depth,
+        reliability=name(
+            profile.reliability, ("reliable", "best_effort", "system_default"), "reliable"
+        ),
+        durability=name(
+            profile.durability, ("volatile", "transient_local", "system_default"), "volatile"
+        ),
+    )
 
 
 def _message_type(kind: TopicKind) -> Any:
@@ -172,8 +199,19 @@ class MonitorNode(Node):
                 self.params.recorder.topics, self.core.routes, outputs, self.get_namespace()
             ),
             self._qos,
-            {"wr_force_monitor": {"node": self.get_fully_qualified_name()}},
+            {
+                PROVENANCE: {
+                    **output_provenance(
+                        "node",
+                        source,
+                        self.params.provenance,
+                        self.params.coefficient_warning(),
+                    ),
+                    "node": self.get_fully_qualified_name(),
+                }
+            },
             opener=recorder_opener,
+            offered_qos=self._publisher_qos,
         )
         # The recorder's topic set is fixed at start (a write error only stops it), so a
         # topic it does not take skips the recorder calls altogether on the hot path.
@@ -206,8 +244,17 @@ class MonitorNode(Node):
             f"monitoring {len(self.core.wheelsets)} wheelsets on {len(self.core.routes)} "
             f"input topics; {self.recorder.status()[1]}"
         )
+        warning = self.params.coefficient_warning()
+        if warning is not None:
+            self._log().warning(warning)
 
     # -- set-up ------------------------------------------------------------------
+    def _publisher_qos(self, topic: str) -> OfferedQos | None:
+        """The QoS the (first) publisher of an input topic offers; None if none is known."""
+        infos = self.get_publishers_info_by_topic(topic)
+        fallback = self._qos.get(topic, SENSOR_DATA_QOS)
+        return offered_qos(infos[0].qos_profile, fallback) if infos else None
+
     def _log(self) -> Any:
         return self.get_logger()  # type: ignore[no-untyped-call]
 

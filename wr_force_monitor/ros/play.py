@@ -9,6 +9,7 @@ has one, else rclpy's default. By default the sensor topics are played
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
@@ -97,6 +98,36 @@ class Schedule:
         return self.start_wall_ns + round((log_time_ns - self.first_log_ns + offset_ns) / self.rate)
 
 
+#: The played rate counts as reached at this fraction of the requested one.
+RATE_TOLERANCE = 0.95
+
+
+@dataclass(frozen=True)
+class PlayResult:
+    published: int
+    recorded_s: float  # log time played (every loop)
+    wall_s: float  # from the first message published to the last
+    max_lag_s: float  # how far a message was published after its due time, at most
+
+    @property
+    def achieved_rate(self) -> float:
+        """Recorded time played per wall second (inf when too short to tell)."""
+        return self.recorded_s / self.wall_s if self.wall_s > 0 else math.inf
+
+
+def rate_shortfall(
+    result: PlayResult, rate: float, tolerance: float = RATE_TOLERANCE
+) -> str | None:
+    """The sentence ``play`` prints when the requested rate was not reached, else None."""
+    if result.published < 2 or result.achieved_rate >= tolerance * rate:
+        return None
+    return (
+        f"the requested rate {rate:g} x real time was not reached: {result.recorded_s:.2f} s "
+        f"of recording took {result.wall_s:.2f} s ({result.achieved_rate:.2f} x real time); "
+        f"messages were published up to {result.max_lag_s:.2f} s after their due time"
+    )
+
+
 def play(
     path: str,
     *,
@@ -108,8 +139,8 @@ def play(
     progress: Progress | None = None,
     clock: Callable[[], int] = time.monotonic_ns,
     sleep: Callable[[float], None] = time.sleep,
-) -> int:
-    """Publish a recording; returns the number of messages published."""
+) -> PlayResult:
+    """Publish a recording; returns what was published and how well the rate was kept."""
     from rclpy.node import Node
     from rclpy.utilities import ok
 
@@ -129,6 +160,15 @@ def play(
     total = sum(infos[t].message_count for t in chosen)
     node = Node("wr_force_monitor_play", context=context)
     published = 0
+    played_ns = 0
+    first_wall: int | None = None
+    last_wall = 0
+    max_lag_ns = 0
+
+    def result() -> PlayResult:
+        wall = 0.0 if first_wall is None else (last_wall - first_wall) * 1e-9
+        return PlayResult(published, played_ns * 1e-9, wall, max_lag_ns * 1e-9)
+
     try:
         pubs = {
             t: node.create_publisher(
@@ -145,14 +185,20 @@ def play(
                 for m in reader.messages(chosen):
                     if sched is None:
                         sched = Schedule(rate, m.log_time_ns, clock())
-                    delay = (sched.due(m.log_time_ns, offset) - clock()) * 1e-9
+                    due = sched.due(m.log_time_ns, offset)
+                    delay = (due - clock()) * 1e-9
                     if delay > 0:
                         sleep(delay)
                     if not ok(context=context):
-                        return published
+                        return result()
                     pubs[m.topic].publish(m.msg)
+                    now = clock()
+                    max_lag_ns = max(max_lag_ns, now - due)
+                    first_wall = now if first_wall is None else first_wall
+                    last_wall = now
                     published += 1
                     last = m.log_time_ns
+                    played_ns = offset + m.log_time_ns - sched.first_log_ns
                     if progress is not None and published % 100 == 0:
                         progress(published, total)
             if not loop or sched is None:
@@ -163,7 +209,7 @@ def play(
         _wait_for_acks(pubs.values())
     finally:
         node.destroy_node()  # type: ignore[no-untyped-call]
-    return published
+    return result()
 
 
 def play_session(
@@ -175,16 +221,16 @@ def play_session(
     loop: bool = False,
     wait_for_subscribers_s: float = 0.0,
     progress: Progress | None = None,
-) -> int:
+) -> PlayResult:
     """:func:`play` inside its own rclpy session (``wr-force-monitor play``); Ctrl-C ends it."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.utilities import try_shutdown
 
     rclpy.init(args=["play", "--ros-args", *ros_args])
-    count = 0
+    result = PlayResult(0, 0.0, 0.0, 0.0)
     try:
-        count = play(
+        result = play(
             path,
             rate=rate,
             topics=topics,
@@ -196,7 +242,7 @@ def play_session(
         pass
     finally:
         try_shutdown()
-    return count
+    return result
 
 
 def _wait_for_acks(pubs: Iterable[Any], timeout_s: float = 2.0) -> None:

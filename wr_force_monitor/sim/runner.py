@@ -9,7 +9,6 @@ topics), so a killed run leaves a readable file up to its last chunk.
 from __future__ import annotations
 
 import platform
-import sys
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
@@ -20,6 +19,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from wr_force_monitor import __version__
+from wr_force_monitor.progress import Progress
 from wr_force_monitor.sim.bodies import Assembly, build_assembly
 from wr_force_monitor.sim.contact_geometry import FLANGE
 from wr_force_monitor.sim.equations import Evaluation, VehicleEquations
@@ -31,7 +31,11 @@ from wr_force_monitor.sim.statics import static_equilibrium
 from wr_force_monitor.sim.track import Track
 from wr_force_monitor.sim.track_features import TrackFeatures, combine
 from wr_force_monitor.sim.truth import CONTACT_FIELDS, truth_block, truth_names
-from wr_force_monitor.sim.vehicle_model import ReferenceVehicle, load_reference_vehicle
+from wr_force_monitor.sim.vehicle_model import (
+    ReferenceVehicle,
+    load_reference_vehicle,
+    reference_blocks,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -488,35 +492,24 @@ def simulate(
 
     t0 = time.perf_counter()
     sim = prepare(scenario, vehicle_path, duration_s=duration_s)
-    vehicle_text = Path(vehicle_path).read_text(encoding="utf-8")
+    vehicle_text = reference_blocks(vehicle_path).canonical_text()
     metadata = {
         "scenario": {"name": scenario.name, "yaml": scenario.text, "source": scenario.source},
         "vehicle": {"path": str(vehicle_path), "yaml": vehicle_text, "topology": scenario.topology},
         "versions": versions(),
     }
-    bar: Any = None
-    if progress:
-        from tqdm import tqdm
-
-        bar = tqdm(
-            total=round(sim.duration_s, 3),
-            unit="sim s",
-            file=sys.stderr,
-            desc=scenario.name,
-            bar_format="{l_bar}{bar}| {n:.1f}/{total:.1f} sim s [{elapsed}<{remaining}]",
-        )
+    bar = Progress(round(sim.duration_s, 3), scenario.name, "sim s", enabled=progress)
     peaks: dict[str, float] = {}
     samples = 0
     with BagWriter(output_path, compression="zstd", chunk_size=1 << 20, metadata=metadata) as bag:
         mw = MessageWriter(bag, sim)
         try:
-            for block in run_blocks(sim, bar.update if bar is not None else None):
+            for block in run_blocks(sim, bar.update if progress else None):
                 mw.write_block(block)
                 samples += block.t.shape[0]
                 _update_peaks(peaks, sim, block)
         finally:
-            if bar is not None:
-                bar.close()
+            bar.close()
         messages = mw.count
         bag.add_metadata("run_end", _run_end(sim))
     wall = time.perf_counter() - t0

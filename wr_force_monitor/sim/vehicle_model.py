@@ -1,14 +1,17 @@
 """Parameters of the reference vehicle, read from the vehicle file.
 
-Two blocks of one ROS parameter file are read:
+Two blocks are read:
 
-* ``wr_force_monitor: ros__parameters: vehicle:`` (owned by the estimator):
-  what an operator knows and the estimator also uses (masses, wheel radius,
-  primary rates per axle box, spring spacing, half wheelbase, h_t, wheelset
-  positions, static spring loads);
-* ``wr_force_monitor_reference_model: ros__parameters:`` (this model's): what
-  only the reference model needs (inertias, secondary suspension, bump stops,
+* ``wr_force_monitor_reference_model: ros__parameters:`` (this model's, in the
+  vehicle file ``config/ita_tram_reference_model.yaml``): what only the
+  reference model needs (inertias, secondary suspension, bump stops,
   articulation, profiles, elastic constants). All of it is assumed.
+* the ``vehicle:`` section of the estimator's block (``/**`` or
+  ``wr_force_monitor``): what an operator knows and the estimator also uses
+  (masses, wheel radius, primary rates per axle box, spring spacing, half
+  wheelbase, h_t, wheelset positions, static spring loads). It lives in the
+  parameter file named by the model block's ``vehicle_file`` (relative to the
+  vehicle file), or in the vehicle file itself when that key is absent.
 
 The reference model reads the shared block directly here, so the estimator
 and the model never share code, only the file.
@@ -18,7 +21,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Final
+from typing import Any, Final
+
+import yaml
 
 from wr_force_monitor.config.reader import Problems, Section, load_yaml_mapping, ros_parameters
 from wr_force_monitor.constants import GRAVITY
@@ -26,6 +31,8 @@ from wr_force_monitor.errors import ConfigError
 
 ESTIMATOR_NODE: Final = "wr_force_monitor"
 MODEL_NODE: Final = "wr_force_monitor_reference_model"
+#: Key of the model block naming the estimator's parameter file (its vehicle section).
+VEHICLE_FILE_KEY: Final = "vehicle_file"
 TOPOLOGIES: Final = ("tram", "one_bogie")
 
 
@@ -164,6 +171,62 @@ def _inertia(s: Section, mass: float | None = None) -> Inertia:
     )
 
 
+@dataclass(frozen=True)
+class ReferenceBlocks:
+    """The two parameter blocks the model reads, and the files they came from."""
+
+    estimator: dict[str, Any]  # the estimator's ros__parameters (its vehicle section is read)
+    model: dict[str, Any]  # the model's ros__parameters, without vehicle_file
+    paths: tuple[Path, ...]  # the vehicle file, then the vehicle_file it names (if any)
+
+    def canonical_text(self) -> str:
+        """What of the files the model reads, comments and key order aside (for hashing).
+
+        Read again with PyYAML's plain safe loader (``2.0e3`` stays a string there), so
+        the text, and the demo's cached runs keyed by it, are those of earlier versions.
+        """
+        model_data = yaml.safe_load(self.paths[0].read_text(encoding="utf-8"))
+        model = dict(model_data[MODEL_NODE]["ros__parameters"])
+        model.pop(VEHICLE_FILE_KEY, None)
+        est_data = yaml.safe_load(self.paths[-1].read_text(encoding="utf-8"))
+        est_data = {k: v for k, v in est_data.items() if k != MODEL_NODE}
+        estimator = ros_parameters(est_data, ESTIMATOR_NODE, str(self.paths[-1]))
+        relevant = {
+            "vehicle": estimator.get("vehicle"),
+            MODEL_NODE: {"ros__parameters": model},
+        }
+        return yaml.safe_dump(relevant, sort_keys=True)
+
+
+def reference_blocks(path: str | Path) -> ReferenceBlocks:
+    """The model block of the vehicle file and the estimator block it refers to."""
+    source = str(path)
+    data = load_yaml_mapping(path)
+    block = data.get(MODEL_NODE)
+    if block is None:
+        raise ConfigError(f"{source}: has no '{MODEL_NODE}: ros__parameters:' block")
+    model = dict(ros_parameters({MODEL_NODE: block}, MODEL_NODE, source))
+    vehicle_file = model.pop(VEHICLE_FILE_KEY, None)
+    paths: tuple[Path, ...] = (Path(path),)
+    est_data = {k: v for k, v in data.items() if k != MODEL_NODE}
+    est_source = source
+    if vehicle_file is not None:
+        if not isinstance(vehicle_file, str) or not vehicle_file:
+            raise ConfigError(
+                f"{source}: {VEHICLE_FILE_KEY} = {vehicle_file!r} must name a parameter file"
+            )
+        vpath = Path(path).parent / vehicle_file
+        if not vpath.is_file():
+            raise ConfigError(
+                f"{source}: {VEHICLE_FILE_KEY} = {vehicle_file!r}: {vpath} is not a file"
+            )
+        est_data = load_yaml_mapping(vpath)
+        est_source = str(vpath)
+        paths = (Path(path), vpath)
+    estimator = ros_parameters(est_data, ESTIMATOR_NODE, est_source)
+    return ReferenceBlocks(dict(estimator), model, paths)
+
+
 def load_reference_vehicle(path: str | Path, topology: str = "tram") -> ReferenceVehicle:
     """Read and check the vehicle file; ``topology`` "tram" or "one_bogie".
 
@@ -173,12 +236,10 @@ def load_reference_vehicle(path: str | Path, topology: str = "tram") -> Referenc
     if topology not in TOPOLOGIES:
         raise ConfigError(f"topology = {topology!r} must be one of {', '.join(TOPOLOGIES)}")
     source = str(path)
-    data = load_yaml_mapping(path)
+    blocks = reference_blocks(path)
     problems = Problems(source)
-    est = Section(ros_parameters(data, ESTIMATOR_NODE, source), "", problems, strict=False)
-    if MODEL_NODE not in data:
-        raise ConfigError(f"{source}: has no '{MODEL_NODE}: ros__parameters:' block")
-    model = Section(ros_parameters(data, MODEL_NODE, source), "", problems)
+    est = Section(blocks.estimator, "", problems, strict=False)
+    model = Section(blocks.model, "", problems)
 
     veh = est.section("vehicle")
     name = veh.string("name", "")

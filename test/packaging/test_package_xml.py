@@ -176,7 +176,8 @@ def test_rosdep_resolves_every_key_against_pinned_rosdistro(tmp_path: Path) -> N
     assert "Cannot locate rosdep definition" not in out, out
     assert "ERROR" not in out, out
     unsatisfied = {line.split("\t")[1] for line in out.splitlines() if "\t" in line}
-    assert {"ros-jazzy-rclpy", "ros-jazzy-launch-ros", "filterpy"} <= unsatisfied, out
+    # (pip keys count as satisfied where pip3 on PATH has them, e.g. under colcon in the venv)
+    assert {"ros-jazzy-rclpy", "ros-jazzy-launch-ros"} <= unsatisfied, out
     # every key resolves to an Ubuntu Noble package (apt) or a pip package
     keys = sorted(set().union(*_depends().values()))
     resolve = subprocess.run(

@@ -39,7 +39,8 @@
   <!-- The Python mcap library and its zstandard and lz4 codecs (used directly) have no
        rosdep key of their own; this pip key installs mcap, which requires both. -->
   <exec_depend>mcap-ros2-support</exec_depend>
-  <!-- Optional, pip only (no rosdep key): foxglove-sdk for the dashboard's Foxglove bridge. -->
+  <!-- Optional, pip only (no rosdep key): foxglove-sdk for the dashboard's Foxglove bridge,
+       dask[distributed] for the fleet analysis (wr_force_monitor/fleet/, extra [fleet]). -->
 
   <!-- colcon test (pytest with the options of pyproject.toml) -->
   <test_depend>python3-pytest</test_depend>

@@ -8,6 +8,7 @@
   ros__parameters:
     alarm_period_s: 1.0
     check_period_s: 0.05
+    allow_runtime_safety_changes: false
     vehicle:
       name: ITA articulated tram (Bulduk & Metin 2025, Table 1)
       total_mass_kg: 35000.0
@@ -39,9 +40,12 @@
       wheelset_mass_kg: 1100.0
     inputs: {axlebox_left_imu_topic: '{ws}/axlebox/left/imu', axlebox_right_imu_topic: '{ws}/axlebox/right/imu',
       deflection_topic: '{ws}/primary/deflection', bogie_imu_topic: '{bogie}/imu', speed_topic: speed,
-      stamp_tolerance_s: 0.002, stale_timeout_s: 0.5, deflection_rates: estimate, nominal_rate_hz: 100.0}
+      stamp_tolerance_s: 0.002, stale_timeout_s: 0.5, deflection_rates: estimate, nominal_rate_hz: 100.0,
+      future_stamp_tolerance_s: 1.0, clock_reset_after_s: 2.0}
     track: {source: estimate, file: '', start_chainage_m: 0.0, curvature_noise_1_per_m: 0.0005, curvature_change_1_per_m2: 0.0005,
       min_speed_m_s: 1.0}
+    plausibility: {max_axlebox_acceleration_m_s2: 2000.0, max_yaw_rate_rad_s: 3.0, max_deflection_m: 0.1,
+      max_deflection_rate_m_s: 5.0, max_speed_m_s: 45.0}
     corrections:
       enabled: true
       full_weight_radius_m: 1000.0
@@ -274,7 +278,7 @@
                 -1.133336823042505e-05]
     safety: {window_length_m: 2.0, yq_limit_small_radius: 1.2, yq_limit_large_radius: 0.8, yq_radius_boundary_m: 250.0,
       use_nadal_for_flange_climb: true, flange_climb_duration_s: 0.05, prudhomme_alpha: 1.0, unloading_limit: 0.6,
-      warn_fraction: 0.8, hysteresis_fraction: 0.05, min_speed_m_s: 0.5}
+      warn_fraction: 0.8, hysteresis_fraction: 0.05, min_speed_m_s: 0.5, override_standard_limits: false}
     recorder:
       enabled: false
       folder: recordings
@@ -283,6 +287,7 @@
       max_duration_s: 600.0
       compression: zstd
       chunk_size_kb: 1024.0
+      queue_length: 20000
     provenance:
       coefficients: calibrated
       source: wr-force-monitor 0.1.0 demo (creep, per-wheelset, rich bases; chosen on held-out runs HO_clean,

@@ -51,9 +51,12 @@ IMPORT_KEYS = {
     "zstandard": "mcap-ros2-support",
     "lz4": "mcap-ros2-support",
 }
-#: Optional features imported only inside functions, with no rosdep key (pip only).
+#: Optional features (imported inside functions, or a package of their own behind a pip
+#: extra), with no rosdep key (pip only).
 OPTIONAL_IMPORTS = {
     "foxglove": "the dashboard's Foxglove bridge (pip foxglove-sdk; rosdistro has no Python key)",
+    "dask": "the fleet analysis, wr_force_monitor/fleet/ (pip extra [fleet]; no rosdep key)",
+    "distributed": "the fleet analysis' Dask cluster (pip extra [fleet]; no rosdep key)",
 }
 #: pytest plugins the test options of pyproject.toml need -> their keys.
 TEST_KEYS = {

@@ -1,4 +1,4 @@
-"""``wr-force-monitor fleet RECORDINGS... --params FILE``: a fleet's recordings -> one map of the track.
+"""``wr-force-monitor fleet RECORDINGS... [--params FILE]``: a fleet's recordings -> one map of the track.
 
 Each recording is estimated (the node's processing), assessed after EN 14363
 (2 m means) and reduced to fixed-edge histograms per location bin; the
@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from wr_force_monitor.cli.params_option import add_params_argument, load_checked, params_path
 from wr_force_monitor.cli.progress import add_progress_argument
 from wr_force_monitor.errors import WrForceMonitorError
 
@@ -44,7 +45,7 @@ def register(subparsers: Any) -> None:
         metavar="RECORDING",
         help="MCAP files, folders (every *.mcap below) or glob patterns ('runs/**/*.mcap')",
     )
-    p.add_argument("--params", required=True, metavar="FILE.yaml", help="parameter file")
+    add_params_argument(p)
     p.add_argument(
         "--track",
         metavar="TRACK.csv",
@@ -118,7 +119,6 @@ class _Progress:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.config.params import load_params
     from wr_force_monitor.config.track_file import TrackGeometryFile
     from wr_force_monitor.fleet.cluster import default_workers
     from wr_force_monitor.fleet.recording import FleetSettings
@@ -132,7 +132,8 @@ def run(args: argparse.Namespace) -> int:
         raise FleetError(f"--workers {args.workers} must be 0 (in process) or more")
     if args.scheduler is not None and args.workers is not None:
         raise FleetError("--workers and --scheduler exclude each other (the cluster has its own)")
-    params = load_params(args.params)
+    params_file = params_path(args)
+    params = load_checked(params_file, "fleet")
     track_path = args.track
     if track_path is None and params.track.source == "file":
         track_path = params.track.file
@@ -159,7 +160,7 @@ def run(args: argparse.Namespace) -> int:
         fleet = run_fleet(
             recordings,
             params,
-            args.params,
+            str(params_file),
             settings,
             workers=workers if args.scheduler is None else 0,
             scheduler=args.scheduler,

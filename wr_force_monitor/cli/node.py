@@ -1,4 +1,4 @@
-"""``wr-force-monitor node --params FILE [--ros-args ...]``: run the onboard node.
+"""``wr-force-monitor node [--params FILE] [--ros-args ...]``: run the onboard node.
 
 The file is validated first (a clear message and exit code 2, no traceback);
 the node then starts with it as its ROS parameter file, exactly as
@@ -10,6 +10,8 @@ from __future__ import annotations
 import argparse
 from typing import Any
 
+from wr_force_monitor.cli.params_option import add_params_argument, load_checked, params_path
+
 
 def register(subparsers: Any) -> None:
     p = subparsers.add_parser(
@@ -20,7 +22,7 @@ def register(subparsers: Any) -> None:
             "--ros-args go to ROS (remappings, -p name:=value, --log-level ...)."
         ),
     )
-    p.add_argument("--params", required=True, metavar="FILE.yaml", help="parameter file")
+    add_params_argument(p)
     p.add_argument(
         "--executor",
         choices=("events", "single"),
@@ -43,9 +45,8 @@ def ros_arguments(params_file: str, extra: list[str]) -> list[str]:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.config.params import load_params
-
-    load_params(args.params)  # refuses a bad file with every problem named
+    params_file = params_path(args)
+    load_checked(params_file, "node")  # refuses a bad file with every problem named
     from wr_force_monitor.ros.node import run as run_node
 
-    return run_node(ros_arguments(args.params, list(args.ros_args)), executor=args.executor)
+    return run_node(ros_arguments(str(params_file), list(args.ros_args)), executor=args.executor)

@@ -26,7 +26,7 @@ from wr_force_monitor.bag.writer import BagWriter
 from wr_force_monitor.config.track_file import TrackGeometryFile
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 LINE_M = 50.0
 DAY0 = 1767225600.0  # 2026-01-01T00:00:00Z
 DAY_S = 86400.0

@@ -15,7 +15,7 @@ from wr_force_monitor.sim.profiles import rail_profile, wheel_profile
 from wr_force_monitor.sim.scenario import load_scenario, parse_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 SCENARIOS = ROOT / "config" / "scenarios"
 DERAILMENT_SCENARIOS = (
     "derail_R50_dry",

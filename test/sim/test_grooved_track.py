@@ -16,7 +16,7 @@ from wr_force_monitor.sim.runner import RunResult, run_in_memory
 from wr_force_monitor.sim.scenario import load_scenario, parse_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 GROOVED = {
     "wheel_profile": "tram",
     "rail_profile": "Ri60N",

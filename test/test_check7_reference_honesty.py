@@ -42,7 +42,7 @@ def _scenario(name: str, speed_kmh: float, radius_m: float, cant_mm: float):  # 
             "run_out_m": 5.0,
         },
         "friction": 0.32,
-        "irregularities": {"level": "none", "seed": 1},
+        "irregularities": {"quality": "none", "seed": 1},
         "sensors": {"rate_hz": 100, "noise": False},
     }
     return parse_scenario(data, f"<{name}>", yaml.safe_dump(data))

@@ -15,7 +15,7 @@ track:
   run_out_m: 25.0
 friction: 0.32
 irregularities:
-  level: none            # none, low, high (ERRI B176 form)
+  quality: none          # none, very_good, good, qn1, poor (EN 13848 D1 sigma; docs/scenarios.md)
   seed: 1
 sensors:
   rate_hz: 100

@@ -22,7 +22,7 @@ base:                      # every run: a scenario without name / speed_kmh
     arc_m: 40.0
     run_out_m: 25.0
   friction: 0.32
-  irregularities: {level: none, seed: 1}
+  irregularities: {quality: none, seed: 1}
   sensors: {rate_hz: 100, anti_alias: true, noise: false, seed: 11}
   integrator: {step_s: auto, jacobian_interval: 1}
   topology: tram

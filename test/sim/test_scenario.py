@@ -67,6 +67,27 @@ def test_errors_name_the_file_the_key_and_the_rule(tmp_path: Path) -> None:
     assert f"{p}: colour is not a known parameter" in text
 
 
+def test_track_structure_and_quality_class_are_chosen_by_name(tmp_path: Path) -> None:
+    data = yaml.safe_load((SCENARIOS / "S1.yaml").read_text())
+    assert load_scenario(SCENARIOS / "S1.yaml").track.structure == "ballasted"
+    data["track"]["structure"] = "embedded"
+    data["irregularities"] = {"quality": "poor", "seed": 2, "sigma_level_mm": 3.0}
+    p = tmp_path / "S1.yaml"
+    p.write_text(yaml.safe_dump(data))
+    sc = load_scenario(p)
+    assert sc.track.structure == "embedded"
+    assert (sc.irregularities.quality, sc.irregularities.sigma_level_mm) == ("poor", 3.0)
+    data["track"]["structure"] = "granite"
+    data["irregularities"] = {"level": "low", "quality": "medium"}
+    p.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError) as info:
+        load_scenario(p)
+    text = str(info.value)
+    assert f"{p}: track.structure = 'granite' must be one of ballasted, embedded, rigid" in text
+    assert f"{p}: irregularities.level was replaced by irregularities.quality" in text
+    assert f"{p}: irregularities.quality = 'medium' must be one of" in text
+
+
 def test_missing_required_keys_are_reported() -> None:
     with pytest.raises(ConfigError, match=r"x.yaml: track.hand is missing \(required\)"):
         parse_scenario(

@@ -11,8 +11,11 @@ from hypothesis import strategies as st
 
 from wr_force_monitor.errors import ConfigError
 from wr_force_monitor.sim.irregularities import (
-    SPECTRUM_LEVELS,
+    BAND_D1_M,
+    QUALITY_CLASSES,
+    SPECTRUM_SHAPE,
     Irregularities,
+    band_filter,
     psd_alignment_or_level,
 )
 from wr_force_monitor.sim.track import (
@@ -105,29 +108,64 @@ def test_bad_sections_are_refused() -> None:
         layout(hand="up")
 
 
-def test_irregularities_are_seeded_and_follow_their_spectrum() -> None:
-    a = Irregularities("low", seed=3, s_start_m=0.0, s_end_m=1500.0)
-    b = Irregularities("low", seed=3, s_start_m=0.0, s_end_m=1500.0)
-    c = Irregularities("low", seed=4, s_start_m=0.0, s_end_m=1500.0)
+def _rail_sigma(
+    irr: Irregularities, lateral: bool, inner: np.ndarray, band: tuple[float, float]
+) -> float:
+    left, right = irr.rail_alignment_m() if lateral else irr.rail_level_m()
+    step = float(irr.s_grid[1] - irr.s_grid[0])
+    s = [np.std(band_filter(r[inner], step, band)) for r in (left, right)]
+    return float(np.sqrt(0.5 * (s[0] ** 2 + s[1] ** 2)))
+
+
+@pytest.mark.parametrize("quality", sorted(QUALITY_CLASSES))
+def test_irregularities_have_their_class_figures_in_d1(quality: str) -> None:
+    # an independent D1 filter (FFT over the stretch itself) measures the class's figures
+    irr = Irregularities(quality, seed=3, s_start_m=0.0, s_end_m=600.0)
+    inner = (irr.s_grid >= 10.0) & (irr.s_grid <= 590.0)
+    cls = QUALITY_CLASSES[quality]
+    level = _rail_sigma(irr, False, inner, BAND_D1_M)
+    alignment = _rail_sigma(irr, True, inner, BAND_D1_M)
+    print(
+        f"\n{quality}: D1 sigma level {level * 1e3:.2f} mm (class {cls.sigma_level_m * 1e3:.2f}), "
+        f"alignment {alignment * 1e3:.2f} mm (class {cls.sigma_alignment_m * 1e3:.2f})"
+    )
+    assert level == pytest.approx(cls.sigma_level_m, rel=0.05)
+    assert alignment == pytest.approx(cls.sigma_alignment_m, rel=0.05)
+
+
+def test_irregularities_are_seeded_and_keep_the_spectrum_shape_and_band() -> None:
+    a = Irregularities("good", seed=3, s_start_m=0.0, s_end_m=1500.0)
+    b = Irregularities("good", seed=3, s_start_m=0.0, s_end_m=1500.0)
+    c = Irregularities("good", seed=4, s_start_m=0.0, s_end_m=1500.0)
     np.testing.assert_array_equal(a.alignment_m, b.alignment_m)
     assert not np.allclose(a.alignment_m, c.alignment_m)
-    # variance = integral of the one-sided PSD over the synthesised band (1-120 m)
-    w = np.linspace(2 * np.pi / 120.0, 2 * np.pi / 1.0, 20001)
-    a_align, a_level, _ = SPECTRUM_LEVELS["low"]
-    expected = np.trapezoid(psd_alignment_or_level(w, a_align), w)
     inner = (a.s_grid > 20) & (a.s_grid < 1480)  # away from the fades
-    measured = np.var(a.alignment_m[inner])
-    print(
-        f"alignment std: expected {np.sqrt(expected) * 1e3:.2f} mm, "
-        f"measured {np.sqrt(measured) * 1e3:.2f} mm"
-    )
-    assert measured == pytest.approx(expected, rel=0.25)
-    expected_level = np.trapezoid(psd_alignment_or_level(w, a_level), w)
-    assert np.var(a.level_m[inner]) == pytest.approx(expected_level, rel=0.25)
+    step = float(a.s_grid[1] - a.s_grid[0])
+    # the split of the variance between two wavebands follows the ERRI B176 shape
+    a_align, a_level, _ = SPECTRUM_SHAPE
+
+    def expected(lo: float, hi: float) -> float:
+        w = np.linspace(2 * np.pi / hi, 2 * np.pi / lo, 20001)
+        return float(np.trapezoid(psd_alignment_or_level(w, a_align), w))
+
+    for lo, hi in ((1.0, 3.0), (3.0, 10.0), (25.0, 70.0)):
+        ratio = np.var(band_filter(a.alignment_m[inner], step, (lo, hi))) / np.var(
+            band_filter(a.alignment_m[inner], step, (10.0, 25.0))
+        )
+        assert ratio == pytest.approx(expected(lo, hi) / expected(10.0, 25.0), rel=0.3)
+    # nothing outside 1-70 m (D3 and beyond, and below 1 m, are not synthesised)
+    total = np.var(a.level_m[inner])
+    assert np.var(band_filter(a.level_m[inner], step, (100.0, 2000.0))) < 0.01 * total
+    assert np.var(band_filter(a.level_m[inner], step, (0.1, 0.9))) < 0.01 * total
+    # a track engineer's own figures override the class's
+    own = Irregularities("good", 3, 0.0, 600.0, sigma_level_m=2.0e-3, sigma_alignment_m=1.0e-3)
+    inner = (own.s_grid >= 10.0) & (own.s_grid <= 590.0)
+    assert _rail_sigma(own, False, inner, BAND_D1_M) == pytest.approx(2.0e-3, rel=0.05)
+    assert _rail_sigma(own, True, inner, BAND_D1_M) == pytest.approx(1.0e-3, rel=0.05)
 
 
 def test_rail_offsets_split_gauge_and_cross_level() -> None:
-    irr = Irregularities("high", seed=1, s_start_m=0.0, s_end_m=200.0)
+    irr = Irregularities("poor", seed=1, s_start_m=0.0, s_end_m=200.0)
     s = np.linspace(15.0, 180.0, 50)
     off = irr.rail_offsets(s)
     g = np.interp(s, irr.s_grid, irr.gauge_m)
@@ -141,6 +179,8 @@ def test_rail_offsets_split_gauge_and_cross_level() -> None:
     assert irr.rail_offsets(np.array([-5.0, 0.0])).left_dy.tolist() == [0.0, 0.0]
 
 
-def test_unknown_irregularity_level_is_refused() -> None:
-    with pytest.raises(ConfigError, match=r"irregularities.level = 'medium' must be one of"):
-        Irregularities("medium", 0, 0.0, 10.0)
+def test_unknown_irregularity_quality_is_refused() -> None:
+    with pytest.raises(ConfigError, match=r"irregularities.quality = 'medium' must be one of"):
+        Irregularities("medium", 0, 0.0, 100.0)
+    with pytest.raises(ConfigError, match=r"must be longer than its two 10 m fades"):
+        Irregularities("good", 0, 0.0, 15.0)

@@ -27,21 +27,21 @@ def tangent_run(**extra: Any) -> Scenario:
 
 
 def test_irregular_track_starts_in_equilibrium_and_is_seeded() -> None:
-    sc = tangent_run(irregularities={"level": "low", "seed": 7})
+    sc = tangent_run(irregularities={"quality": "good", "seed": 7})
     a = run_in_memory(sc, VEHICLE)
     b = run_in_memory(sc, VEHICLE)
     q = a.truth_of("ws1.Q_left")
     static = 18946.0 + 1100 * 9.81 / 2
     early = a.t < 0.3  # the rails are on design position for the first 2 m
     print(
-        f"\nlow irregularities, 20 km/h: ws1 Q_left {q.min():.0f} .. {q.max():.0f} N, "
+        f"\ngood track (EN 13848 D1 1.3 mm), 20 km/h: ws1 Q_left {q.min():.0f} .. {q.max():.0f} N, "
         f"std {q[~early].std():.0f} N"
     )
     np.testing.assert_allclose(q[early], static, rtol=1e-3)
     assert q[~early].std() > 200.0  # the irregularities do excite the wheelset
     assert 0.3 * static < q.min() and q.max() < 2.0 * static
     np.testing.assert_array_equal(a.truth, b.truth)
-    other = run_in_memory(tangent_run(irregularities={"level": "low", "seed": 8}), VEHICLE)
+    other = run_in_memory(tangent_run(irregularities={"quality": "good", "seed": 8}), VEHICLE)
     assert not np.allclose(other.truth_of("ws1.Q_left"), q)
 
 

@@ -152,12 +152,12 @@ HELD_OUT: tuple[tuple[str, str, str, bool, dict[str, Any]], ...] = (
     (
         "HO_irregular",
         "S4",
-        "track irregularities (low) + sensor noise",
+        "track irregularities (good track) + sensor noise",
         True,
         {
             "speed_kmh": 20,
             "track": {"radius_m": 120},
-            "irregularities": {"level": "low", "seed": 3},
+            "irregularities": {"quality": "good", "seed": 3},
             "sensors": {"noise": True},
         },
     ),

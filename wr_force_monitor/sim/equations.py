@@ -30,6 +30,7 @@ from wr_force_monitor.sim.bodies import Assembly
 from wr_force_monitor.sim.irregularities import RailOffsets, no_offsets
 from wr_force_monitor.sim.track import Track
 from wr_force_monitor.sim.track_features import RailOffsetSource
+from wr_force_monitor.sim.track_structure import TrackDynamics
 
 FloatArray = NDArray[np.float64]
 
@@ -205,6 +206,7 @@ class Evaluation:
     deflection_rate: FloatArray  # (E, 3)
     contact: Any  # ContactOutput of the base (unperturbed) wheelsets
     contact_gen: FloatArray  # (nw, 5) F_y, F_z, M_x, M_y, M_z of the contact on each wheelset
+    track_gen: FloatArray  # (nw, nt) forces on the track coordinates (nt = 0: rigid track)
 
 
 class VehicleEquations:
@@ -224,8 +226,12 @@ class VehicleEquations:
         irregularities: RailOffsetSource | None,
         s_min: float,
         s_max: float,
+        track_dynamics: TrackDynamics | None = None,
     ) -> None:
         self.asm = asm
+        self.track_dynamics = track_dynamics
+        #: number of track coordinates per wheelset (0: rigid track)
+        self.nt = 0 if track_dynamics is None else track_dynamics.n
         self.track = track
         self.contact = contact
         self.make_input = make_contact_input
@@ -251,6 +257,7 @@ class VehicleEquations:
         self._jac_buffers: (
             tuple[FloatArray, FloatArray, tuple[Any, Any], tuple[Any, Any]] | None
         ) = None
+        self._jac_sign: FloatArray = np.ones(0)
         self.kin_mask = np.ones((nb, 6))
         self.kin_mask[: self.nw, 4] = 0.0
         # point kinematics as matrices on the flattened state: the displacement of the
@@ -281,6 +288,30 @@ class VehicleEquations:
         return jt * mask, jr * mask
 
     # -- contact ---------------------------------------------------------------
+    def relative_to_rails(
+        self, qw: FloatArray, vw: FloatArray, track_q: FloatArray | None, track_v: FloatArray | None
+    ) -> tuple[FloatArray, FloatArray]:
+        """Wheelset coordinates (nw, 6) relative to the deflected rails (TrackDynamics.S)."""
+        td = self.track_dynamics
+        if td is None or track_q is None or track_v is None:
+            return qw, vw
+        qr = qw.copy()
+        vr = vw.copy()
+        qr[:, 1:6] += track_q @ td.S.T
+        vr[:, 1:6] += track_v @ td.S.T
+        return qr, vr
+
+    def track_forces(
+        self, contact_gen: FloatArray, track_q: FloatArray | None, track_v: FloatArray | None
+    ) -> FloatArray:
+        """Forces on the track coordinates (nw, nt): the contact's reaction and pads/ballast."""
+        td = self.track_dynamics
+        if td is None:
+            return np.zeros((self.nw, 0))
+        tq = np.zeros((self.nw, td.n)) if track_q is None else track_q
+        tv = np.zeros((self.nw, td.n)) if track_v is None else track_v
+        return contact_gen @ td.S + td.forces(tq, tv)
+
     def rail_offsets(self, chainage_ws: FloatArray) -> RailOffsets:
         if self.irr is None:
             return self.zero_offsets
@@ -340,25 +371,31 @@ class VehicleEquations:
         offsets: RailOffsets,
         eps_q: float = 1e-6,
         eps_v: float = 1e-4,
+        track_q: FloatArray | None = None,
+        track_v: FloatArray | None = None,
     ) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
         """Contact at the base state and its Jacobians by one batched evaluation.
+
+        With a track model the base state is the wheelsets relative to the
+        deflected rails; the Jacobians are with respect to those relative
+        coordinates (the integrator maps them onto the track coordinates).
 
         Returns (output of the base copy, generalised base forces (nw, 4),
         J_q (nw, 5, 5), J_v (nw, 5, 5)): d(F_y, F_z, M_x, M_y, M_z) / d(y, z, roll, spin, yaw)
         (M_y turns the spin perturbation; the contact does not depend on the spin angle).
         """
         nw = self.nw
-        qw = q[:nw]
-        vw = v[:nw]
+        qw, vw = self.relative_to_rails(q[:nw], v[:nw], track_q, track_v)
         pos = self.WHEELSET_POSITION_DOFS
         vel = self.WHEELSET_DOFS
-        copies = 1 + len(pos) + len(vel)
+        # with a track model, positions are also perturbed backwards (see below)
+        sides = 2 if self.track_dynamics is not None else 1
+        n_pos = sides * len(pos)
+        copies = 1 + n_pos + len(vel)
         if self._jac_buffers is None:
-            rows_q = np.concatenate(
-                [np.arange((1 + k) * nw, (2 + k) * nw) for k in range(len(pos))]
-            )
-            cols_q = np.repeat(np.array(pos), nw)
-            first_v = 1 + len(pos)
+            rows_q = np.concatenate([np.arange((1 + k) * nw, (2 + k) * nw) for k in range(n_pos)])
+            cols_q = np.tile(np.repeat(np.array(pos), nw), sides)
+            first_v = 1 + n_pos
             rows_v = np.concatenate(
                 [np.arange((first_v + k) * nw, (first_v + k + 1) * nw) for k in range(len(vel))]
             )
@@ -369,10 +406,13 @@ class VehicleEquations:
                 (rows_q, cols_q),
                 (rows_v, cols_v),
             )
+            sign = np.ones(rows_q.shape[0])
+            sign[len(pos) * nw :] = -1.0
+            self._jac_sign = sign
         Q, Vv, iq, iv = self._jac_buffers
         Q.reshape(copies, nw, 6)[:] = qw
         Vv.reshape(copies, nw, 6)[:] = vw
-        Q[iq] += eps_q
+        Q[iq] += eps_q * self._jac_sign
         Vv[iv] += eps_v
         out = self.contact.evaluate(self.contact_input(Q, Vv, speed, kappa, offsets, copies))
         nd = len(vel)
@@ -380,8 +420,20 @@ class VehicleEquations:
         base = g[0]
         Jq = np.zeros((nw, nd, nd))
         for k, d in enumerate(pos):
-            Jq[:, :, vel.index(d)] = (g[1 + k] - base) / eps_q
-        Jv = np.transpose((g[1 + len(pos) :] - base) / eps_v, (1, 2, 0))
+            forward = (g[1 + k] - base) / eps_q
+            if sides == 2:
+                # minmod of the one-sided differences: across a jump of the contact (a patch
+                # closing, a contact-point jump) one side sees the jump and the other does
+                # not; the light rail bodies of the track model cannot take the spurious
+                # 1e10 N/m the jump's side gives (the step's matrix turns indefinite)
+                backward = (base - g[1 + len(pos) + k]) / eps_q
+                forward = np.where(
+                    forward * backward > 0.0,
+                    np.where(np.abs(forward) < np.abs(backward), forward, backward),
+                    0.0,
+                )
+            Jq[:, :, vel.index(d)] = forward
+        Jv = np.transpose((g[1 + n_pos :] - base) / eps_v, (1, 2, 0))
         return _first_copy(out, nw), base, Jq, Jv
 
     # -- forces -----------------------------------------------------------------
@@ -394,8 +446,14 @@ class VehicleEquations:
         contact_out: Any | None = None,
         contact_gen: FloatArray | None = None,
         accel_long: float = 0.0,
+        track_q: FloatArray | None = None,
+        track_v: FloatArray | None = None,
     ) -> Evaluation:
-        """Generalised forces on every body (contact evaluated unless given)."""
+        """Generalised forces on every body (contact evaluated unless given).
+
+        ``track_q``, ``track_v`` (nw, nt): the track coordinates, when there is a
+        track model (None: undeflected track).
+        """
         asm = self.asm
         path = self.path
         row = path.row(s_ref)
@@ -459,8 +517,9 @@ class VehicleEquations:
 
         if contact_out is None or contact_gen is None:
             offsets = self.rail_offsets(chainage[:nw])
+            qr, vr = self.relative_to_rails(q[:nw], v[:nw], track_q, track_v)
             contact_out = self.contact.evaluate(
-                self.contact_input(q[:nw], v[:nw], speed, kappa[:nw], offsets, 1)
+                self.contact_input(qr, vr, speed, kappa[:nw], offsets, 1)
             )
             contact_gen = self.contact_generalised(contact_out)
         gen[:nw, 1:6] += contact_gen
@@ -480,6 +539,7 @@ class VehicleEquations:
             deflection_rate=dd,
             contact=contact_out,
             contact_gen=contact_gen,
+            track_gen=self.track_forces(contact_gen, track_q, track_v),
         )
 
 

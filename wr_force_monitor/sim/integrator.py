@@ -12,18 +12,27 @@ perturbed copies in the same call: four positions, five rates) and the update so
 
 (linearly implicit Euler). Steady states are exact regardless of the
 Jacobian; the step is limited by the suspension, not by the contact.
+
+With a track model (``sim.track_structure``) the rail and sleeper bodies
+under each wheelset join that wheelset's implicit block: the contact sees
+``rel = q_w + S q_t``, so its Jacobians with respect to the track
+coordinates are ``J S`` (and ``S^T J``, ``S^T J S`` for the reaction on the
+track), and the pads and ballast add their exact linear ``-K``, ``-C``; the
+block of 5 + nt coordinates is solved the same way. The rail pads (~1e9 N/m
+on ~170 kg of rail) are as stiff as the contact, which is why they are
+implicit too.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from wr_force_monitor.errors import WrForceMonitorError
 from wr_force_monitor.sim.equations import Evaluation, VehicleEquations
+from wr_force_monitor.sim.irregularities import RailOffsets
 
 FloatArray = NDArray[np.float64]
 
@@ -46,6 +55,8 @@ class State:
     s_ref: float  # chainage of the first wheelset
     q: FloatArray  # (nb, 6)
     v: FloatArray  # (nb, 6)
+    track_q: FloatArray | None = None  # (nw, nt) track coordinates; None: undeflected
+    track_v: FloatArray | None = None
 
 
 class SemiImplicitEuler:
@@ -66,22 +77,35 @@ class SemiImplicitEuler:
         dofs = list(VehicleEquations.WHEELSET_DOFS)
         if dofs != [1, 2, 3, 4, 5]:  # pragma: no cover - the slice below relies on it
             raise RuntimeError("wheelset coordinates must be 1..5")
-        self._Mw = np.stack([np.diag(asm.mass6[i, dofs]) for i in range(asm.n_wheelsets)])
+        nw, nt = asm.n_wheelsets, eq.nt
+        td = eq.track_dynamics
+        m_block = np.zeros((nw, 5 + nt, 5 + nt))
+        for i in range(nw):
+            m_block[i, :5, :5] = np.diag(asm.mass6[i, dofs])
+            if td is not None:
+                m_block[i, 5:, 5:] = np.diag(td.mass)
+        self._M = m_block
+        self._S = np.zeros((5, 0)) if td is None else td.S
+        self._K = np.zeros((0, 0)) if td is None else td.stiffness
+        self._C = np.zeros((0, 0)) if td is None else td.damping
         self.last: Evaluation | None = None
         self.last_acc: FloatArray | None = None
 
     def step(self, st: State, speed: float, speed_next: float) -> State:
-        eq, dt, nw = self.eq, self.dt, self.eq.nw
+        eq, dt, nw, nt = self.eq, self.dt, self.eq.nw, self.eq.nt
         kappa_w, chain_w = self._wheelset_track(st.s_ref)
         offsets = eq.rail_offsets(chain_w)
+        tq = np.zeros((nw, nt)) if st.track_q is None else st.track_q
+        tv = np.zeros((nw, nt)) if st.track_v is None else st.track_v
         Jq, Jv = self._Jq, self._Jv
         if Jq is None or Jv is None or self._count % self.jacobian_interval == 0:
-            out, base, Jq, Jv = eq.contact_jacobian(st.q, st.v, speed, kappa_w, offsets)
+            out, base, Jq, Jv = eq.contact_jacobian(
+                st.q, st.v, speed, kappa_w, offsets, track_q=tq, track_v=tv
+            )
             self._Jq, self._Jv = Jq, Jv
         else:
-            out = eq.contact.evaluate(
-                eq.contact_input(st.q[:nw], st.v[:nw], speed, kappa_w, offsets, 1)
-            )
+            qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], tq, tv)
+            out = eq.contact.evaluate(eq.contact_input(qr, vr, speed, kappa_w, offsets, 1))
             base = eq.contact_generalised(out)
         self._count += 1
         outside = getattr(out, "outside_table", None)
@@ -93,22 +117,31 @@ class SemiImplicitEuler:
                 f"{st.q[i, 3] * 1e3:.1f} mrad): flange climb, derailment or an unstable run",
                 i,
             )
-        ev = eq.evaluate(st.s_ref, speed, st.q, st.v, out, base, (speed_next - speed) / dt)
+        ev = eq.evaluate(st.s_ref, speed, st.q, st.v, out, base, (speed_next - speed) / dt, tq, tv)
         acc = ev.gen * self.inv_mass
         v_new = st.v + dt * acc
         w = slice(1, 6)  # the wheelset coordinates y, z, roll, spin, yaw (WHEELSET_DOFS)
-        A = self._Mw - dt * Jv - dt * dt * Jq
-        vw = st.v[:nw, w]
+        Aq, Av = self._block_jacobians(Jq, Jv)
+        A = self._M - dt * Av - dt * dt * Aq
+        vb = np.concatenate([st.v[:nw, w], tv], axis=1)
+        fb = np.concatenate([ev.gen[:nw, w], ev.track_gen], axis=1)
         # the contact depends on the wheelset's position relative to the rails: the
-        # rails' own motion over the step enters the linearised force like the wheelset's
-        # (without it the lag of one step acts as a damper k_contact * dt ~ 3 MN s/m
-        # between wheel and rail whenever the rails move, e.g. on a dip or a ramp)
-        move = dt * vw - self._rail_motion(chain_w, offsets, 0.5 * dt * (speed + speed_next))
-        rhs = dt * (ev.gen[:nw, w] + (Jq @ move[:, :, None])[:, :, 0])
-        v_new[:nw, w] = vw + np.linalg.solve(A, rhs[:, :, None])[:, :, 0]
+        # rails' own motion over the step enters the linearised end-of-step force like
+        # the wheelset's (without it the lag of one step acts as a damper
+        # k_contact * dt ~ 3 MN s/m between wheel and rail whenever the rails move,
+        # e.g. on a dip or a ramp); with a track model its reaction on the rail bodies too
+        drift = self._rail_drift(chain_w, 0.5 * dt * (speed + speed_next), offsets)
+        shift = (Jq @ drift[:, :, None])[:, :, 0]
+        if nt:
+            shift = np.concatenate([shift, shift @ self._S], axis=1)
+        rhs = dt * (fb + dt * (Aq @ vb[:, :, None])[:, :, 0] - shift)
+        vb_new = vb + np.linalg.solve(A, rhs[:, :, None])[:, :, 0]
+        v_new[:nw, w] = vb_new[:, :5]
         v_new *= self.eq.asm.dof_mask
         q_new = st.q + dt * v_new
-        if not np.isfinite(q_new.sum() + v_new.sum()):
+        tv_new = vb_new[:, 5:]
+        tq_new = tq + dt * tv_new
+        if not np.isfinite(q_new.sum() + v_new.sum() + tq_new.sum()):
             raise SimulationDivergedError(
                 f"the simulation diverged at t = {st.t:.4f} s (chainage {st.s_ref:.2f} m); "
                 "reduce integrator.step_s"
@@ -116,23 +149,49 @@ class SemiImplicitEuler:
         self.last = ev
         self.last_acc = (v_new - st.v) / dt
         return State(
-            t=st.t + dt, s_ref=st.s_ref + 0.5 * dt * (speed + speed_next), q=q_new, v=v_new
+            t=st.t + dt,
+            s_ref=st.s_ref + 0.5 * dt * (speed + speed_next),
+            q=q_new,
+            v=v_new,
+            track_q=tq_new if nt else None,
+            track_v=tv_new if nt else None,
         )
 
-    def _rail_motion(self, chain_w: FloatArray, offsets: Any, ds: float) -> FloatArray:
-        """(nw, 5) rail displacement over the step in the wheelset coordinates the contact
-        sees: mean lateral -> y, mean vertical -> z, cross level / contact spacing -> roll."""
+    def _rail_drift(self, chain_w: FloatArray, ds: float, offsets: RailOffsets) -> FloatArray:
+        """(nw, 5) change of the rails' position over a step of ds [m], as the contact sees it.
+
+        In the wheelset's contact coordinates (y, z, roll, spin, yaw): the mean
+        lateral and vertical rail offsets and the roll of the rail pair,
+        (dz_left - dz_right) / (2 * contact half spacing); the gauge change (rails
+        apart) has no such coordinate and is left to the next step.
+        """
         eq = self.eq
-        out = np.zeros((eq.nw, 5))
+        drift = np.zeros((eq.nw, 5))
         if eq.irr is None:
-            return out
-        nxt = eq.rail_offsets(chain_w + ds)
-        out[:, 0] = 0.5 * (nxt.left_dy + nxt.right_dy - offsets.left_dy - offsets.right_dy)
-        dl = nxt.left_dz - offsets.left_dz
-        dr = nxt.right_dz - offsets.right_dz
-        out[:, 1] = 0.5 * (dl + dr)
-        out[:, 2] = (dl - dr) / (2.0 * self._half_spacing)
-        return out
+            return drift
+        end = eq.rail_offsets(chain_w + ds)
+        drift[:, 0] = 0.5 * (end.left_dy + end.right_dy - offsets.left_dy - offsets.right_dy)
+        dl = end.left_dz - offsets.left_dz
+        dr = end.right_dz - offsets.right_dz
+        drift[:, 1] = 0.5 * (dl + dr)
+        drift[:, 2] = (dl - dr) / (2.0 * self._half_spacing)
+        return drift
+
+    def _block_jacobians(self, Jq: FloatArray, Jv: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """Per wheelset (nw, 5 + nt, 5 + nt): d(forces)/d(q), d(forces)/d(v) of the implicit block.
+
+        Contact on the relative coordinates rel = q_w + S q_t, pads and ballast -K, -C.
+        """
+        if self.eq.nt == 0:
+            return Jq, Jv
+        S, St = self._S, self._S.T
+        out = []
+        for J, lin in ((Jq, self._K), (Jv, self._C)):
+            JS = J @ S
+            top = np.concatenate([J, JS], axis=2)
+            bottom = np.concatenate([St @ J, St @ JS - lin], axis=2)
+            out.append(np.concatenate([top, bottom], axis=1))
+        return out[0], out[1]
 
     def _wheelset_track(self, s_ref: float) -> tuple[FloatArray, FloatArray]:
         path = self.eq.path

@@ -258,6 +258,9 @@ class MessageWriter:
                 )
             )
 
+        self._topic_names = [topic for topic, _, _, _ in self.topics]
+        self._type_names = [tpl.type_name for _, tpl, _, _ in self.topics]
+
     def _values(self, block: SampleBlock, source: str, cols: Any) -> FloatArray:
         if source == "s":
             return block.sensors[:, cols]
@@ -274,14 +277,26 @@ class MessageWriter:
         return np.concatenate([v[:, :6], np.stack(quat, -1)], -1)
 
     def write_block(self, block: SampleBlock) -> None:
+        """All messages of a block in one batch, sample by sample, topics in a fixed order."""
         stamps = self.start_ns + np.round(block.t * 1e9).astype(np.int64)
-        rendered = [
-            (topic, tpl.type_name, tpl.render(stamps, self._values(block, src, cols)))
-            for topic, tpl, src, cols in self.topics
+        k = stamps.shape[0]
+        if k == 0:
+            return
+        rows = [
+            tpl.render(stamps, self._values(block, src, cols)) for _, tpl, src, cols in self.topics
         ]
-        write = self.bag.write_serialized
-        for k in range(stamps.shape[0]):
-            ns = int(stamps[k])
-            for topic, type_name, rows in rendered:
-                write(topic, type_name, rows[k].tobytes(), ns, ns)
-        self.count += stamps.shape[0] * len(rendered)
+        # one contiguous buffer, sample-major: message j = (sample j // T, topic j % T)
+        flat = np.concatenate(rows, axis=1).tobytes()
+        widths = np.array([r.shape[1] for r in rows], dtype=np.int64)
+        ends = np.cumsum(np.tile(widths, k))
+        starts = ends - np.tile(widths, k)
+        datas = [flat[a:b] for a, b in zip(starts.tolist(), ends.tolist(), strict=True)]
+        n_topics = len(self.topics)
+        self.bag.write_serialized_batch(
+            self._topic_names,
+            self._type_names,
+            np.tile(np.arange(n_topics, dtype=np.int64), k),
+            datas,
+            np.repeat(stamps, n_topics),
+        )
+        self.count += k * n_topics

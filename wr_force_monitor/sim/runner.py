@@ -27,9 +27,10 @@ from wr_force_monitor.sim.integrator import ContactTableExitError, SemiImplicitE
 from wr_force_monitor.sim.irregularities import Irregularities
 from wr_force_monitor.sim.scenario import ContactOverrides, Scenario
 from wr_force_monitor.sim.sensors import IdealSensors, SampleChain, StepRecord
-from wr_force_monitor.sim.statics import static_equilibrium
+from wr_force_monitor.sim.statics import static_equilibrium_with_track
 from wr_force_monitor.sim.track import Track
 from wr_force_monitor.sim.track_features import TrackFeatures, combine
+from wr_force_monitor.sim.track_structure import track_structure
 from wr_force_monitor.sim.truth import CONTACT_FIELDS, truth_block, truth_names
 from wr_force_monitor.sim.vehicle_model import (
     ReferenceVehicle,
@@ -144,7 +145,13 @@ def build_contact(
     )
 
 
-def choose_step(eq: VehicleEquations, q0: FloatArray, speed: float, rate_hz: float) -> float:
+def choose_step(
+    eq: VehicleEquations,
+    q0: FloatArray,
+    speed: float,
+    rate_hz: float,
+    track_q: FloatArray | None = None,
+) -> float:
     """Step from the vertical contact stiffness of the loaded wheelsets.
 
     omega = sqrt(k_zz / m_w) from the contact Jacobian at the static state;
@@ -153,7 +160,10 @@ def choose_step(eq: VehicleEquations, q0: FloatArray, speed: float, rate_hz: flo
     """
     kappa = np.zeros(eq.nw)
     offsets = eq.rail_offsets(np.zeros(eq.nw))
-    _, _, Jq, _ = eq.contact_jacobian(q0, np.zeros_like(q0), speed, kappa, offsets)
+    tv = None if track_q is None else np.zeros_like(track_q)
+    _, _, Jq, _ = eq.contact_jacobian(
+        q0, np.zeros_like(q0), speed, kappa, offsets, track_q=track_q, track_v=tv
+    )
     k_zz = float(np.max(-Jq[:, 1, 1]))
     m_w = float(eq.asm.mass6[0, 0])
     omega = np.sqrt(max(k_zz, 1.0) / m_w)
@@ -188,25 +198,38 @@ def prepare(
     duration = duration_s or scenario.duration_s or scenario.default_duration_s()
     s_end = scenario.distance_at(duration) + 1.0
     irr = None
-    if scenario.irregularities.level != "none":
+    spec = scenario.irregularities
+    if spec.quality != "none":
         irr = Irregularities(
-            scenario.irregularities.level,
-            scenario.irregularities.seed,
+            spec.quality,
+            spec.seed,
             IRREGULARITY_START_M,
             max(s_end, track.length_m) + 5.0,
-            scenario.irregularities.scale,
+            spec.scale,
+            None if spec.sigma_level_mm is None else spec.sigma_level_mm * 1e-3,
+            None if spec.sigma_alignment_mm is None else spec.sigma_alignment_mm * 1e-3,
         )
     offsets = combine([irr, features])
-    eq = VehicleEquations(asm, track, contact, make_contact_input, offsets, -1.0, s_end + 1.0)
+    structure = track_structure(scenario.track.structure)
+    track_dyn = (
+        None
+        if structure is None
+        else structure.dynamics(vehicle.rail_centre_distance_m / 2, vehicle.wheel_radius_m)
+    )
+    eq = VehicleEquations(
+        asm, track, contact, make_contact_input, offsets, -1.0, s_end + 1.0, track_dyn
+    )
     v0 = scenario.speed_at(0.0)
     # static state on design tangent track: the zero of the displacement sensors
     eq_static = (
         eq
         if offsets is None
-        else VehicleEquations(asm, track, contact, make_contact_input, None, -1.0, s_end + 1.0)
+        else VehicleEquations(
+            asm, track, contact, make_contact_input, None, -1.0, s_end + 1.0, track_dyn
+        )
     )
-    q0 = static_equilibrium(eq_static, 0.0, v0)
-    dt = step_s or scenario.step_s or choose_step(eq_static, q0, v0, scenario.sensors.rate_hz)
+    q0, tq0 = static_equilibrium_with_track(eq_static, 0.0, v0)
+    dt = step_s or scenario.step_s or choose_step(eq_static, q0, v0, scenario.sensors.rate_hz, tq0)
     period = 1.0 / scenario.sensors.rate_hz
     dt = period / max(1, round(period / dt))
     integ = SemiImplicitEuler(eq, dt, scenario.jacobian_interval)
@@ -232,7 +255,14 @@ def prepare(
         track=track,
         eq=eq,
         integrator=integ,
-        state=State(0.0, 0.0, q0, np.zeros_like(q0)),
+        state=State(
+            0.0,
+            0.0,
+            q0,
+            np.zeros_like(q0),
+            tq0 if eq.nt else None,
+            np.zeros_like(tq0) if eq.nt else None,
+        ),
         sensors=sensors,
         chain=chain,
         sensor_names=names_s,

@@ -19,10 +19,11 @@ import yaml
 from wr_force_monitor.config.reader import Problems, Section, load_yaml_mapping
 from wr_force_monitor.constants import KMH_PER_M_S
 from wr_force_monitor.errors import ConfigError
-from wr_force_monitor.sim.irregularities import SPECTRUM_LEVELS
+from wr_force_monitor.sim.irregularities import QUALITY_CLASSES
 from wr_force_monitor.sim.sensors import SENSOR_KINDS, SensorError, SensorSettings
 from wr_force_monitor.sim.track import Track, curve_layout
 from wr_force_monitor.sim.track_features import TrackFeature, parse_features
+from wr_force_monitor.sim.track_structure import DEFAULT_STRUCTURE, structure_names
 from wr_force_monitor.sim.vehicle_model import TOPOLOGIES, ContactSpec
 
 #: 2026-01-01T00:00:00Z, the default stamp of simulated time 0.
@@ -38,6 +39,7 @@ class TrackSpec:
     hand: str
     cant_mm: float
     run_out_m: float
+    structure: str = DEFAULT_STRUCTURE  # track_structure name, or "rigid"
 
     @property
     def length_m(self) -> float:
@@ -74,9 +76,11 @@ class ContactOverrides:
 
 @dataclass(frozen=True)
 class IrregularitySpec:
-    level: str = "none"  # "none", "low", "high"
+    quality: str = "none"  # "none" or a key of irregularities.QUALITY_CLASSES
     seed: int = 0
     scale: float = 1.0
+    sigma_level_mm: float | None = None  # overrides the class's D1 figure
+    sigma_alignment_mm: float | None = None
 
 
 @dataclass(frozen=True)
@@ -140,6 +144,7 @@ def _track(sec: Section) -> TrackSpec:
     trans = sec.number("transition_m", 0.0, ge=0)
     arc = sec.number("arc_m", 0.0, ge=0)
     run_out = sec.number("run_out_m", ge=0)
+    structure = sec.string("structure", DEFAULT_STRUCTURE, choices=structure_names())
     radius: float | None = None
     hand = "left"
     cant = 0.0
@@ -150,7 +155,7 @@ def _track(sec: Section) -> TrackSpec:
         if arc <= 0 and sec.has("arc_m"):
             sec.problems.add(sec._key("arc_m"), f"= {arc} must be > 0 for a curve")
     sec.finish()
-    return TrackSpec(lead, trans, arc, radius, hand, cant, run_out)
+    return TrackSpec(lead, trans, arc, radius, hand, cant, run_out, structure)
 
 
 def _contact(sec: Section) -> ContactOverrides:
@@ -237,10 +242,25 @@ def parse_scenario(data: dict[str, Any], source: str, text: str) -> Scenario:
         root.number("flange_friction", gt=0, le=1) if root.has("flange_friction") else None
     )
     irr_sec = root.section("irregularities", optional=True)
+    if irr_sec.has("level"):
+        irr_sec.used.add("level")
+        problems.add(
+            "irregularities.level",
+            "was replaced by irregularities.quality (a track-quality class: "
+            f"{', '.join(['none', *QUALITY_CLASSES])}; docs/scenarios.md)",
+        )
     irr = IrregularitySpec(
-        level=irr_sec.string("level", "none", choices=("none", *SPECTRUM_LEVELS)),
+        quality=irr_sec.string("quality", "none", choices=("none", *QUALITY_CLASSES)),
         seed=irr_sec.integer("seed", 0, ge=0),
         scale=irr_sec.number("scale", 1.0, ge=0),
+        sigma_level_mm=(
+            irr_sec.number("sigma_level_mm", gt=0) if irr_sec.has("sigma_level_mm") else None
+        ),
+        sigma_alignment_mm=(
+            irr_sec.number("sigma_alignment_mm", gt=0)
+            if irr_sec.has("sigma_alignment_mm")
+            else None
+        ),
     )
     irr_sec.finish()
     contact = _contact(root.section("contact", optional=True))

@@ -25,29 +25,45 @@ def static_equilibrium(
     eq: VehicleEquations, s_ref: float, speed: float, tol_n: float = 1e-3, max_iter: int = 30
 ) -> FloatArray:
     """Displacements (nb, 6) at which every generalised force is ~0 (|F| < tol_n)."""
+    return static_equilibrium_with_track(eq, s_ref, speed, tol_n, max_iter)[0]
+
+
+def static_equilibrium_with_track(
+    eq: VehicleEquations, s_ref: float, speed: float, tol_n: float = 1e-3, max_iter: int = 30
+) -> tuple[FloatArray, FloatArray]:
+    """Body displacements (nb, 6) and track coordinates (nw, nt) in equilibrium.
+
+    With a track model the rails and sleepers settle under the wheel loads
+    with the vehicle (nt = 0: rigid track, an empty array).
+    """
     asm = eq.asm
     mask = asm.dof_mask.copy()
     mask[asm.wheelset_index, 4] = 0.0  # the spin angle carries no static load
     free = np.flatnonzero(mask.ravel() > 0)
     q = np.zeros((asm.n_bodies, 6))
     v = np.zeros_like(q)
+    nw, nt = eq.nw, eq.nt
+    n_free = free.size
+    tv = np.zeros((nw, nt))
 
-    def residual(qf: FloatArray) -> FloatArray:
+    def residual(xf: FloatArray) -> FloatArray:
         qq = np.zeros(q.size)
-        qq[free] = qf
-        return np.asarray(eq.evaluate(s_ref, speed, qq.reshape(q.shape), v).gen.ravel()[free])
+        qq[free] = xf[:n_free]
+        tq = xf[n_free:].reshape(nw, nt)
+        ev = eq.evaluate(s_ref, speed, qq.reshape(q.shape), v, track_q=tq, track_v=tv)
+        return np.concatenate([ev.gen.ravel()[free], ev.track_gen.ravel()])
 
     # start every body 50 um down, so the (Hertz) contact has stiffness
     start = np.zeros_like(q)
     start[:, 2] = -5e-5
-    x = start.ravel()[free]
+    x = np.concatenate([start.ravel()[free], np.zeros(nw * nt)])
     r = residual(x)
     for _ in range(max_iter):
         if np.max(np.abs(r)) < tol_n:
             break
         h = 1e-7
-        J = np.empty((free.size, free.size))
-        for k in range(free.size):
+        J = np.empty((x.size, x.size))
+        for k in range(x.size):
             xk = x.copy()
             xk[k] += h
             J[:, k] = (residual(xk) - r) / h
@@ -65,5 +81,5 @@ def static_equilibrium(
             f"(largest residual {np.max(np.abs(r)):.3g} N)"
         )
     out = np.zeros(q.size)
-    out[free] = x
-    return out.reshape(q.shape)
+    out[free] = x[:n_free]
+    return out.reshape(q.shape), x[n_free:].reshape(nw, nt).copy()

@@ -269,6 +269,13 @@ class VehicleEquations:
         self.Jb = self.Jb_t + self.Jb_r
         self.JaT = np.ascontiguousarray(self.Ja.T)
         self.JbT = np.ascontiguousarray(self.Jb.T)
+        # the same, stacked, so that evaluate() does one product where it did two to four:
+        # positions -> (theta_a x r_a, theta_b x r_b, u_a + theta_a x r_a, u_b + ...),
+        # rates -> (d_a', d_b'), forces (F_a, F_b) -> generalised forces and moments
+        self._J_pos = np.vstack([self.Ja_r, self.Jb_r, self.Ja, self.Jb])
+        self._J_rate = np.vstack([self.Ja, self.Jb])
+        self._J_gen = np.hstack([self.JaT, self.JbT])
+        self._W_gen = np.hstack([self.Wa, self.Wb])
 
     def _point_matrices(
         self, body: NDArray[np.int64], r: FloatArray, nb: int
@@ -465,13 +472,9 @@ class VehicleEquations:
         uf = q.ravel()
         vf = v.ravel()
         E = G.shape[0]
-        rot_a = (self.Ja_r @ uf).reshape(E, 3)  # theta_a x r_a
-        rot_b = (self.Jb_r @ uf).reshape(E, 3)
-        da = (self.Ja_t @ uf).reshape(E, 3) + rot_a
-        db = (self.Jb_t @ uf).reshape(E, 3) + rot_b
+        rot_a, rot_b, da, db = (self._J_pos @ uf).reshape(4, E, 3)  # theta x r, u + theta x r
         d = G + (R @ db[:, :, None])[:, :, 0] - da
-        dva = (self.Ja @ vf).reshape(E, 3)
-        dvb = (self.Jb @ vf).reshape(E, 3)
+        dva, dvb = (self._J_rate @ vf).reshape(2, E, 3)
         dd = (R @ dvb[:, :, None])[:, :, 0] - dva + speed * dG
 
         F = asm.stiffness * d + asm.damping * dd + asm.preload_on_a
@@ -481,8 +484,8 @@ class VehicleEquations:
         Fb = -(F[:, None, :] @ R)[:, 0, :]  # -R^T F
         # J^T F gives the force and r x F; the rotated arm adds (theta x r) x F, the
         # gravitational (pendulum) stiffness of a body standing on springs
-        gen = (self.JaT @ F.ravel() + self.JbT @ Fb.ravel()).reshape(-1, 6)
-        gen[:, 3:6] += self.Wa @ cross(rot_a, F) + self.Wb @ cross(rot_b, Fb)
+        gen = (self._J_gen @ np.concatenate([F.ravel(), Fb.ravel()])).reshape(-1, 6)
+        gen[:, 3:6] += self._W_gen @ np.concatenate([cross(rot_a, F), cross(rot_b, Fb)])
         gen += asm.external_force
 
         if asm.rot_a.shape[0]:

@@ -36,6 +36,14 @@ from wr_force_monitor.sim.irregularities import RailOffsets
 
 FloatArray = NDArray[np.float64]
 
+#: With a track model: a step in which a contact patch closes, or whose end-of-step
+#: contact force (F_y, F_z of a wheelset) misses the linearisation's prediction by more
+#: than this, is redone in SUBSTEPS parts.
+SUBSTEP_FORCE_TOLERANCE_N = 10000.0
+SUBSTEPS = 4
+#: Sub-steps of sub-steps at most this deep (1.25 ms -> 0.31 ms -> 78 us).
+MAX_SUBSTEP_DEPTH = 2
+
 
 class SimulationDivergedError(WrForceMonitorError):
     """The state became non-finite or left the range the contact tables cover."""
@@ -90,15 +98,26 @@ class SemiImplicitEuler:
         self._C = np.zeros((0, 0)) if td is None else td.damping
         self.last: Evaluation | None = None
         self.last_acc: FloatArray | None = None
+        #: steps (and sub-steps) redone in SUBSTEPS parts so far
+        self.substepped = 0
 
     def step(self, st: State, speed: float, speed_next: float) -> State:
-        eq, dt, nw, nt = self.eq, self.dt, self.eq.nw, self.eq.nt
+        new, ev = self._advance(st, speed, speed_next, self.dt, 0)
+        self.last = ev
+        self.last_acc = (new.v - st.v) / self.dt
+        return new
+
+    def _advance(
+        self, st: State, speed: float, speed_next: float, dt: float, depth: int
+    ) -> tuple[State, Evaluation]:
+        """One linearly implicit step of length dt (sub-stepped where the linearisation fails)."""
+        eq, nw, nt = self.eq, self.eq.nw, self.eq.nt
         kappa_w, chain_w = self._wheelset_track(st.s_ref)
         offsets = eq.rail_offsets(chain_w)
         tq = np.zeros((nw, nt)) if st.track_q is None else st.track_q
         tv = np.zeros((nw, nt)) if st.track_v is None else st.track_v
         Jq, Jv = self._Jq, self._Jv
-        if Jq is None or Jv is None or self._count % self.jacobian_interval == 0:
+        if Jq is None or Jv is None or depth > 0 or self._count % self.jacobian_interval == 0:
             out, base, Jq, Jv = eq.contact_jacobian(
                 st.q, st.v, speed, kappa_w, offsets, track_q=tq, track_v=tv
             )
@@ -107,7 +126,8 @@ class SemiImplicitEuler:
             qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], tq, tv)
             out = eq.contact.evaluate(eq.contact_input(qr, vr, speed, kappa_w, offsets, 1))
             base = eq.contact_generalised(out)
-        self._count += 1
+        if depth == 0:
+            self._count += 1
         outside = getattr(out, "outside_table", None)
         if outside is not None and np.any(outside):
             i = int(np.argmax(outside))
@@ -146,9 +166,7 @@ class SemiImplicitEuler:
                 f"the simulation diverged at t = {st.t:.4f} s (chainage {st.s_ref:.2f} m); "
                 "reduce integrator.step_s"
             )
-        self.last = ev
-        self.last_acc = (v_new - st.v) / dt
-        return State(
+        new = State(
             t=st.t + dt,
             s_ref=st.s_ref + 0.5 * dt * (speed + speed_next),
             q=q_new,
@@ -156,6 +174,60 @@ class SemiImplicitEuler:
             track_q=tq_new if nt else None,
             track_v=tv_new if nt else None,
         )
+        held = (
+            not nt
+            or depth >= MAX_SUBSTEP_DEPTH
+            or self._linearisation_held(st, new, speed_next, Jq, Jv)
+        )
+        if not held:
+            self.substepped += 1
+            sub = st
+            n = SUBSTEPS
+            for k in range(n):
+                v_a = speed + (speed_next - speed) * k / n
+                v_b = speed + (speed_next - speed) * (k + 1) / n
+                sub, _ = self._advance(sub, v_a, v_b, dt / n, depth + 1)
+            self._Jq = None  # the next step takes a fresh Jacobian
+            new = State(new.t, new.s_ref, sub.q, sub.v, sub.track_q, sub.track_v)
+        return new, ev
+
+    def _linearisation_held(
+        self,
+        st: State,
+        new: State,
+        speed_next: float,
+        Jq: FloatArray,
+        Jv: FloatArray,
+    ) -> bool:
+        """Whether the contact force at the end of the step is the linearisation's prediction.
+
+        A patch closing (or a large contact-point jump) inside the step breaks it: the
+        light rail bodies of the track model then take the unlinearised jump in
+        one explicit kick (a 1 MN spike at a flange contact with 1.25 ms); the
+        step is then redone in SUBSTEPS parts. The rails under the wheelset
+        (curvature, irregularities) at the end of the step are the same for the
+        prediction and the actual force: one batched contact call evaluates the
+        start state and the end state on them. Compared: F_y, F_z per wheelset,
+        within SUBSTEP_FORCE_TOLERANCE_N.
+        """
+        eq, nw = self.eq, self.eq.nw
+        kappa_n, chain_n = self._wheelset_track(new.s_ref)
+        off_n = eq.rail_offsets(chain_n)
+        q0, v0 = eq.relative_to_rails(st.q[:nw], st.v[:nw], st.track_q, st.track_v)
+        q1, v1 = eq.relative_to_rails(new.q[:nw], new.v[:nw], new.track_q, new.track_v)
+        out = eq.contact.evaluate(
+            eq.contact_input(
+                np.concatenate([q0, q1]), np.concatenate([v0, v1]), speed_next, kappa_n, off_n, 2
+            )
+        )
+        g = eq.contact_generalised(out)
+        dq = (q1 - q0)[:, 1:6, None]
+        dv = (v1 - v0)[:, 1:6, None]
+        predicted = g[:nw] + (Jq @ dq)[:, :, 0] + (Jv @ dv)[:, :, 0]
+        miss = np.abs(g[nw:, :2] - predicted[:, :2])
+        patches = np.asarray(out.in_contact).reshape(2, nw, -1)
+        closed = patches[1] & ~patches[0]  # a patch that was open at the start of the step
+        return not (np.any(closed) or np.max(miss) > SUBSTEP_FORCE_TOLERANCE_N)
 
     def _rail_drift(self, chain_w: FloatArray, ds: float, offsets: RailOffsets) -> FloatArray:
         """(nw, 5) change of the rails' position over a step of ds [m], as the contact sees it.

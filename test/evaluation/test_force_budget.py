@@ -45,7 +45,7 @@ def budget() -> ForceBudget:
                 "cant_mm": 40,
                 "run_out_m": 5.0,
             },
-            "irregularities": {"level": "low", "seed": 2},
+            "irregularities": {"quality": "good", "seed": 2},
         }
     )
     sc = parse_scenario(data, "test", yaml.safe_dump(data))

@@ -200,7 +200,7 @@ def short_curve(**changes: object) -> object:
                 "cant_mm": 30,
                 "run_out_m": 5.0,
             },
-            "irregularities": {"level": "high", "seed": 4},
+            "irregularities": {"quality": "qn1", "seed": 4},
         }
     )
     data.update(changes)

@@ -1,6 +1,6 @@
 # Paper scenario S4 on embedded grooved track: the same run as S4.yaml (Table 2) with a
 # tram wheel on Ri60N grooved rails (docs/scenarios.md, "Grooved track"; profiles in
-# docs/contact-geometry.md). Track flexibility of embedded track: not modelled yet.
+# docs/contact-geometry.md) on embedded track (track.structure: embedded).
 # Schema: docs/scenarios.md. Tangent before and after the curve; 20 m clothoids
 # with linear cant ramps; the arc (50 m) is long enough for the whole tram
 # (19 m between first and last wheelset) to curve steadily for several seconds.
@@ -15,6 +15,7 @@ track:
   hand: left
   cant_mm: 0            # on the outer (right) rail
   run_out_m: 25.0
+  structure: embedded    # rails in an elastomer compound in a slab (sim/data/track_structures.yaml)
 friction: 0.32
 contact:                 # the vehicle file's S1002 / 60E1 1:40 replaced by
   wheel_profile: tram    # the tram wheel (built in, assumed profile)
@@ -22,7 +23,7 @@ contact:                 # the vehicle file's S1002 / 60E1 1:40 replaced by
   rail_inclination: 0.0 # embedded rails stand upright
   flange_back_m: 1.380   # tram wheelset back-to-back (assumed)
 irregularities:
-  level: none            # none, low, high (ERRI B176 form)
+  quality: none          # none, very_good, good, qn1, poor (EN 13848 D1 sigma; docs/scenarios.md)
   seed: 1
 sensors:
   rate_hz: 100

@@ -15,6 +15,7 @@ track:
   hand: left
   cant_mm: 0
   run_out_m: 20.0
+  structure: embedded    # rails in an elastomer compound in a slab (sim/data/track_structures.yaml)
 friction: 0.32
 contact:
   wheel_profile: tram
@@ -22,6 +23,6 @@ contact:
   rail_inclination: 0.0
   flange_back_m: 1.380
   gauge_mm: 1440.0          # widened 5 mm in the tight curve (assumed)
-irregularities: {level: none}
+irregularities: {quality: none}
 sensors: {rate_hz: 100, anti_alias: true, noise: false}
 topology: tram

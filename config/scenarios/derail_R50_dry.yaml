@@ -14,6 +14,6 @@ track:
   cant_mm: 0
   run_out_m: 20.0          # the whole tram back on tangent
 friction: 0.5
-irregularities: {level: none}
+irregularities: {quality: none}
 sensors: {rate_hz: 100, anti_alias: true, noise: false}
 topology: tram

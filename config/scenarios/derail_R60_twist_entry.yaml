@@ -16,6 +16,6 @@ track:
 friction: 0.45
 track_features:
   - {type: twist, chainage_m: 15.0, length_m: 3.0, gradient: "1:150", hold_m: 6.0, rail: right}
-irregularities: {level: none}
+irregularities: {quality: none}
 sensors: {rate_hz: 100, anti_alias: true, noise: false}
 topology: tram

@@ -19,6 +19,6 @@ track:
 friction: 0.5
 track_features:
   - {type: twist, chainage_m: 14.0, length_m: 3.0, gradient: "1:100", hold_m: 10.0, rail: right}
-irregularities: {level: none}
+irregularities: {quality: none}
 sensors: {rate_hz: 100, anti_alias: true, noise: false}
 topology: one_bogie

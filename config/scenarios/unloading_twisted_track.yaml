@@ -16,6 +16,6 @@ track_features:
   - {type: twist, chainage_m: 20.0, length_m: 3.0, gradient: "1:150", hold_m: 6.0, rail: left}
   - {type: dipped_weld, chainage_m: 45.0, length_m: 1.0, depth_mm: 1.5, rail: both}
   - {type: cant_kink, chainage_m: 55.0, length_m: 4.0, gradient_change: "1:400", rail: right}
-irregularities: {level: none}
+irregularities: {quality: none}
 sensors: {rate_hz: 100, anti_alias: true, noise: false}
 topology: tram

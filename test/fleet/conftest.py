@@ -71,7 +71,7 @@ def scenario(run: Run):  # type: ignore[no-untyped-def]
             "run_out_m": 5.0,
         },
         "friction": 0.32,
-        "irregularities": {"level": "none", "seed": 1},
+        "irregularities": {"quality": "none", "seed": 1},
         "sensors": {
             "rate_hz": 100,
             "noise": True,

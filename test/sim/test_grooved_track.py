@@ -145,6 +145,7 @@ def _run(radius_m: float, cant_mm: float, gauge_mm: float) -> RunResult:
             "hand": "left",
             "cant_mm": cant_mm,
             "run_out_m": 5.0,
+            "structure": "embedded",
         },
         "topology": "one_bogie",
         "duration_s": 6.0,

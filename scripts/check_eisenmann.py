@@ -5,8 +5,10 @@ Runs the tram on tangent track with random irregularities of each quality
 class (very_good, good, poor; sim/irregularities.py) at tram speeds and prints,
 per run, the standard deviation of every wheel's Q about its mean as a
 fraction of that mean (mean and largest over the twelve wheels) beside
-Eisenmann's n phi(V) (sim/eisenmann.py). docs/reference-model.md quotes its
-output.
+Eisenmann's n phi(V) (sim/eisenmann.py), and the hand check of the model's
+own figure: the quasi-static load transfer of each bogie on its primary
+springs under the run's twist (sim.eisenmann.twist_load_fraction).
+docs/reference-model.md quotes its output.
 
 Usage: ``python scripts/check_eisenmann.py [--speeds 20 40] [--seeds 1 2]
 [--duration 12] [--structure ballasted] [--topology tram]``
@@ -42,7 +44,8 @@ def main() -> int:
     args = parser.parse_args()
     print(
         f"{'quality':10s} {'sigma D1 mm':>11s} {'V km/h':>6s} {'seed':>4s} "
-        f"{'std Q/Q0 mean':>13s} {'max':>6s} {'Eisenmann':>9s} {'ratio':>6s} {'wall s':>6s}",
+        f"{'std Q/Q0 mean':>13s} {'max':>6s} {'Eisenmann':>9s} {'ratio':>6s} "
+        f"{'twist hand':>10s} {'model/twist':>11s} {'wall s':>6s}",
         flush=True,
     )
     for quality in EISENMANN_N:
@@ -58,6 +61,7 @@ def main() -> int:
                     f"{quality:10s} {sigma:11.2f} {speed:6.0f} {seed:4d} "
                     f"{stats.mean_fraction:13.3f} {stats.std_fraction.max():6.3f} "
                     f"{anchor:9.2f} {stats.mean_fraction / anchor:6.2f} "
+                    f"{stats.twist_fraction:10.3f} {stats.mean_fraction / stats.twist_fraction:11.2f} "
                     f"{time.perf_counter() - t0:6.1f}",
                     flush=True,
                 )

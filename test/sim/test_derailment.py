@@ -204,3 +204,29 @@ def test_twist_unloads_the_wheels_diagonally() -> None:
     front_right = run.truth_of("ws1.Q_right") / q0 - 1.0
     assert float(np.min(front_left)) < -0.2 and float(np.min(rear_right)) < -0.2
     assert float(np.max(front_right)) > 0.2
+
+
+@pytest.mark.slow
+def test_a_flange_closing_inside_a_step_on_rigid_track_gives_no_spike() -> None:
+    # derail_R50_dry on rigid track: ws2's inner (left) flange closes at t ~ 5.1 s. Without
+    # the sub-steps on rigid track that 1.25 ms step gave the wheel 667 kN (its load is
+    # 30 kN there); with them the step is redone in parts and Q stays a contact force
+    from wr_force_monitor.sim.equations import Evaluation
+    from wr_force_monitor.sim.integrator import State
+    from wr_force_monitor.sim.runner import prepare, run_blocks
+
+    data = yaml.safe_load((SCENARIOS / "derail_R50_dry.yaml").read_text())
+    data["track"]["structure"] = "rigid"
+    data["duration_s"] = 5.4
+    sim = prepare(parse_scenario(data, "rigid_R50", yaml.safe_dump(data)), VEHICLE)
+    peak = 0.0
+
+    def largest_q(st: State, ev: Evaluation, acc: np.ndarray, speed: float) -> None:
+        nonlocal peak
+        c = ev.contact
+        peak = max(peak, float(np.max(c.Q_left)), float(np.max(c.Q_right)))
+
+    for _ in run_blocks(sim, on_step=largest_q):
+        pass
+    assert sim.integrator.substepped > 0
+    assert peak < 100e3, f"largest per-step Q {peak / 1e3:.0f} kN"

@@ -39,3 +39,7 @@ def test_wheel_loads_scale_with_track_quality_and_stay_within_eisenmann() -> Non
     assert good.mean_fraction < eisenmann_fraction("good", 20.0)
     assert good.mean_fraction > 0.01  # the irregularities do load the wheels
     assert good.mean_n == pytest.approx(18946.0 + 1100 * 9.81 / 2, rel=0.03)
+    # the model's spread is the bogie's quasi-static load transfer under the twist
+    # (sim.eisenmann.twist_load_fraction, by hand on the same cross level): within 25 %
+    for stats in (good, poor):
+        assert 0.8 < stats.mean_fraction / stats.twist_fraction < 1.25

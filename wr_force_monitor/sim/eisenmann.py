@@ -14,17 +14,25 @@ the matching quality class (``sim.irregularities``: very_good, good, poor)
 and the standard deviation of every wheel's Q (the truth, 40 Hz bandwidth at
 100 Hz) about its mean is compared with ``n phi`` (scripts/check_eisenmann.py
 prints the table of docs/reference-model.md).
+
+Beside the anchor, a hand check of the model's own figure
+(:func:`twist_load_fraction`): at tram speeds the irregularities' 1-70 m
+waves pass the wheels at 0.1-6 Hz, below the bogie's modes, and the spread of
+Q is the quasi-static load transfer of each bogie on its primary springs under
+the track's twist (the cross-level difference over the wheelbase); the
+vertical dynamics add little (a level-only run gives a tenth of it).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any, Final
 
 import numpy as np
 
 from wr_force_monitor.errors import ConfigError
+from wr_force_monitor.sim.irregularities import Irregularities
 from wr_force_monitor.sim.runner import RunResult, run_in_memory
 from wr_force_monitor.sim.scenario import Scenario, parse_scenario
 
@@ -74,6 +82,8 @@ class WheelLoadStatistics:
     names: tuple[str, ...]
     mean_n: np.ndarray
     std_fraction: np.ndarray
+    #: the hand check of :func:`twist_load_fraction` on the same run (nan: not computed)
+    twist_fraction: float = float("nan")
 
     @property
     def mean_fraction(self) -> float:
@@ -96,6 +106,45 @@ def wheel_load_statistics(run: RunResult, settle_s: float = SETTLE_S) -> WheelLo
     return WheelLoadStatistics(tuple(names), np.array(means), np.array(fractions))
 
 
+def twist_load_fraction(run: RunResult, settle_s: float = SETTLE_S) -> float:
+    """Hand check: std of each wheel's quasi-static load change from the track's twist
+    under its bogie, as a fraction of its mean Q, averaged over the wheels.
+
+    A torsionally rigid bogie frame on four primary springs (kz per axle box at
+    +-Ls/2) takes the mean roll of its two wheelsets; each wheelset rolls with
+    its rails, phi_i = c_i / (2 b_c) (c the cross level at the wheelset, b_c the
+    contact half spacing), so the springs of wheelset 1 deflect by
+    +-(Ls/2)(phi_1 - phi_2)/2 and move between its wheels
+
+        dQ = kz (Ls/2)^2 (c_1 - c_2) / (4 b_c^2)
+
+    (no car body, no secondary suspension, no dynamics). Evaluated on the run's
+    own cross level at the wheelsets' chainages, samples after ``settle_s``.
+    """
+    sim = run.sim
+    irr = sim.eq.irr
+    if not isinstance(irr, Irregularities):
+        raise ConfigError("the twist check needs a run on random irregularities only")
+    keep = run.t >= settle_s
+    s_ref = np.array([sim.scenario.distance_at(float(t)) for t in run.t[keep]])
+    veh = sim.vehicle
+    b_c = float(sim.contact.contact_half_spacing_m)
+    k = veh.primary.kz_n_per_m * (veh.primary.spring_spacing_m / 2) ** 2 / (4 * b_c**2)
+    fractions: list[float] = []
+    for i, w in enumerate(veh.wheelsets):
+        partner = [j for j, o in enumerate(veh.wheelsets) if o.bogie == w.bogie and j != i]
+        if len(partner) != 1:
+            raise ConfigError(f"wheelset {w.wid}: the twist check needs two-axle bogies")
+        p_i, p_j = w.position_m, veh.wheelsets[partner[0]].position_m
+        c_i = np.interp(s_ref - p_i, irr.s_grid, irr.cross_level_m)
+        c_j = np.interp(s_ref - p_j, irr.s_grid, irr.cross_level_m)
+        dq = k * (c_i - c_j)
+        for side in ("left", "right"):
+            q0 = float(np.mean(run.truth_of(f"{w.wid}.Q_{side}")[keep]))
+            fractions.append(float(np.std(dq)) / q0)
+    return float(np.mean(fractions))
+
+
 def run_statistics(
     vehicle_path: str | Path,
     quality: str,
@@ -106,4 +155,5 @@ def run_statistics(
     structure: str = "ballasted",
 ) -> WheelLoadStatistics:
     sc = tangent_run(quality, speed_kmh, seed, duration_s, topology, structure)
-    return wheel_load_statistics(run_in_memory(sc, vehicle_path))
+    run = run_in_memory(sc, vehicle_path)
+    return replace(wheel_load_statistics(run), twist_fraction=twist_load_fraction(run))

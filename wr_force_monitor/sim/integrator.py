@@ -36,9 +36,10 @@ from wr_force_monitor.sim.irregularities import RailOffsets
 
 FloatArray = NDArray[np.float64]
 
-#: With a track model: a step in which a contact patch closes, or whose end-of-step
-#: contact force (F_y, F_z of a wheelset) misses the linearisation's prediction by more
-#: than this, is redone in SUBSTEPS parts.
+#: A step in which a contact patch closes, or whose end-of-step contact force (F_y, F_z
+#: of a wheelset) misses the linearisation's prediction by more than this, is redone in
+#: SUBSTEPS parts (on rigid track too: there a flange patch closing inside a 1.25 ms step
+#: gave single-step wheel loads of up to 1.6 MN on the tram in R 50 m).
 SUBSTEP_FORCE_TOLERANCE_N = 10000.0
 SUBSTEPS = 4
 #: Sub-steps of sub-steps at most this deep (1.25 ms -> 0.31 ms -> 78 us).
@@ -174,11 +175,7 @@ class SemiImplicitEuler:
             track_q=tq_new if nt else None,
             track_v=tv_new if nt else None,
         )
-        held = (
-            not nt
-            or depth >= MAX_SUBSTEP_DEPTH
-            or self._linearisation_held(st, new, speed_next, Jq, Jv)
-        )
+        held = depth >= MAX_SUBSTEP_DEPTH or self._linearisation_held(st, new, speed_next, Jq, Jv)
         if not held:
             self.substepped += 1
             sub = st
@@ -202,9 +199,9 @@ class SemiImplicitEuler:
         """Whether the contact force at the end of the step is the linearisation's prediction.
 
         A patch closing (or a large contact-point jump) inside the step breaks it: the
-        light rail bodies of the track model then take the unlinearised jump in
-        one explicit kick (a 1 MN spike at a flange contact with 1.25 ms); the
-        step is then redone in SUBSTEPS parts. The rails under the wheelset
+        light rail bodies of the track model, and on rigid track the wheelset itself,
+        then take the unlinearised jump in one explicit kick (a 1 MN spike at a flange
+        contact with 1.25 ms); the step is then redone in SUBSTEPS parts. The rails under the wheelset
         (curvature, irregularities) at the end of the step are the same for the
         prediction and the actual force: one batched contact call evaluates the
         start state and the end state on them. Compared: F_y, F_z per wheelset,

@@ -31,7 +31,7 @@ from wr_force_monitor.sim.eisenmann import (  # noqa: E402
 )
 from wr_force_monitor.sim.irregularities import QUALITY_CLASSES  # noqa: E402
 
-VEHICLE = ROOT / "config" / "ita_tram.yaml"
+VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"
 
 
 def main() -> int:

@@ -9,7 +9,7 @@ import pytest
 from wr_force_monitor.errors import ConfigError
 from wr_force_monitor.sim.eisenmann import eisenmann_fraction, run_statistics
 
-VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram.yaml"
+VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram_reference_model.yaml"
 
 
 def test_eisenmann_relation_by_hand() -> None:

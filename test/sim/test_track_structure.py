@@ -19,7 +19,7 @@ from wr_force_monitor.sim.track_structure import (
     track_structure,
 )
 
-VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram.yaml"
+VEHICLE = Path(__file__).resolve().parents[2] / "config" / "ita_tram_reference_model.yaml"
 
 
 def test_ballasted_line_reduces_to_the_hand_worked_equivalent() -> None:

@@ -16,38 +16,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from wr_force_monitor.cdr.encapsulation import HEADER
+from wr_force_monitor.cdr.cursor import Writer
 
-#: CDR little-endian encapsulation header.
-ENCAPSULATION = HEADER
 WRENCH_STAMPED = "geometry_msgs/msg/WrenchStamped"
 JOINT_STATE = "sensor_msgs/msg/JointState"
-
-
-class _Body:
-    """CDR body writer; alignment is relative to the body start (after the 4-byte header)."""
-
-    def __init__(self) -> None:
-        self.buf = bytearray()
-
-    def align(self, n: int) -> None:
-        self.buf += b"\x00" * ((-len(self.buf)) % n)
-
-    def u32(self, value: int) -> None:
-        self.align(4)
-        self.buf += struct.pack("<I", value)
-
-    def string(self, text: str) -> None:
-        data = text.encode() + b"\x00"
-        self.u32(len(data))
-        self.buf += data
-
-    def doubles_at(self, count: int) -> int:
-        """Room for ``count`` float64 values; returns their offset in the body."""
-        self.align(8)
-        at = len(self.buf)
-        self.buf += b"\x00" * (8 * count)
-        return at
 
 
 @dataclass(frozen=True)
@@ -103,32 +75,29 @@ class FixedLayout:
         return [data[i : i + size] for i in range(0, len(data), size)]
 
 
-def _header(body: _Body, frame_id: str) -> int:
-    at = len(body.buf)
-    body.buf += b"\x00" * 8  # builtin_interfaces/Time: int32 sec, uint32 nanosec
+def _header(body: Writer, frame_id: str) -> int:
+    at = body.zeros(8, 4)  # builtin_interfaces/Time: int32 sec, uint32 nanosec
     body.string(frame_id)
     return at
 
 
 def wrench_stamped_layout(frame_id: str) -> FixedLayout:
     """Values: force x, y, z, torque x, y, z."""
-    body = _Body()
+    body = Writer()
     stamp = _header(body, frame_id)
-    values = body.doubles_at(6)
-    return FixedLayout(WRENCH_STAMPED, ENCAPSULATION + bytes(body.buf), 4 + stamp, 4 + values, 6)
+    values = body.zeros(8 * 6, 8)
+    return FixedLayout(WRENCH_STAMPED, body.message(), 4 + stamp, 4 + values, 6)
 
 
 def joint_state_layout(frame_id: str, names: Sequence[str]) -> FixedLayout:
     """Values: the positions of ``names``; no velocities, no efforts."""
-    body = _Body()
+    body = Writer()
     stamp = _header(body, frame_id)
     body.u32(len(names))
     for name in names:
         body.string(name)
     body.u32(len(names))
-    values = body.doubles_at(len(names))
+    values = body.zeros(8 * len(names), 8) if names else body.pos
     body.u32(0)  # velocity
     body.u32(0)  # effort
-    return FixedLayout(
-        JOINT_STATE, ENCAPSULATION + bytes(body.buf), 4 + stamp, 4 + values, len(names)
-    )
+    return FixedLayout(JOINT_STATE, body.message(), 4 + stamp, 4 + values, len(names))

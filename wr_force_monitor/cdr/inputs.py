@@ -2,10 +2,13 @@
 
 rclpy's deserialization builds a full Python message (an Imu takes tens of
 microseconds); the node needs a stamp and a handful of float64 values. These
-readers take the CDR bytes a raw subscription delivers (XCDR1 little endian,
-what rmw writes) and return plain values, or None for anything unexpected
-(big endian, truncated, odd layout), in which case the caller deserializes
-with rclpy. Tests compare them with rclpy on many messages.
+readers take the CDR bytes a raw subscription delivers (XCDR1 little-endian
+plain CDR, what rmw writes; :func:`~wr_force_monitor.cdr.encapsulation.is_plain_little_endian`
+is the rule, so a parameter list ``PL_CDR_LE`` is not read at plain offsets) and
+return plain values, or None for anything unexpected (big endian, parameter
+list, truncated, odd layout), in which case the caller deserializes with rclpy.
+Offsets follow the alignment rule of :mod:`wr_force_monitor.cdr.cursor`.
+Tests compare them with rclpy on many messages.
 
 :class:`JointStateReader` is the deflection topic's reader for the live node: a
 topic's frame_id and joint names repeat in every message, so their bytes are
@@ -17,6 +20,9 @@ from __future__ import annotations
 import struct
 from typing import Final
 
+from wr_force_monitor.cdr.cursor import align as _align
+from wr_force_monitor.cdr.encapsulation import HEADER_SIZE, XCDR1_IDS, is_plain_little_endian
+
 _HEAD: Final = struct.Struct("<iII")  # stamp sec, nanosec, frame_id length
 _STAMP: Final = struct.Struct("<iI")
 _U32: Final = struct.Struct("<I")
@@ -24,13 +30,12 @@ _FLOAT64S: dict[int, struct.Struct] = {}  # "<{n}d" by n, compiled once
 #: angular_velocity.z, its covariance (skipped), linear_acceleration x, y, z: one read
 _YAW_ACCEL: Final = struct.Struct("<d72x3d")
 _D1: Final = struct.Struct("<d")
-_LITTLE_ENDIAN_CDR: Final = (b"\x00\x01", b"\x00\x03")  # CDR_LE, PL_CDR_LE
-BODY: Final = 4  # encapsulation header
+BODY: Final = HEADER_SIZE  # the body starts after the encapsulation header
 
 
 def _header(data: bytes) -> tuple[int, int] | None:
     """(stamp_ns, body offset after the header) or None."""
-    if len(data) < BODY + 12 or data[:2] not in _LITTLE_ENDIAN_CDR:
+    if len(data) < BODY + 12 or not is_plain_little_endian(data):
         return None
     sec, nsec, n = _HEAD.unpack_from(data, BODY)
     pos = 12 + n  # relative to the body
@@ -43,10 +48,6 @@ def raw_stamp_ns(data: bytes) -> int:
     """The header stamp of a serialized stamped message (0 if unreadable)."""
     h = _header(data)
     return 0 if h is None else h[0]
-
-
-def _align(pos: int, n: int) -> int:
-    return pos + (-pos) % n
 
 
 def imu_values(data: bytes) -> tuple[int, float, float, float, float] | None:
@@ -158,15 +159,15 @@ def _values_layout(after: int, counts: tuple[int, int, int]) -> tuple[struct.Str
     velocity counts in its values (the effort count is the last)."""
     fmt, pos, at, where = "<", after, 0, []
     for n in counts:
-        pad = (-pos) % 4
-        fmt += f"{pad}xI"
-        pos += pad + 4
+        start = _align(pos, 4)
+        fmt += f"{start - pos}xI"
+        pos = start + 4
         where.append(at)
         at += 1
         if n:
-            pad = (-pos) % 8
-            fmt += f"{pad}x{n}d"
-            pos += pad + 8 * n
+            start = _align(pos, 8)
+            fmt += f"{start - pos}x{n}d"
+            pos = start + 8 * n
             at += n
     return struct.Struct(fmt), where[0], where[1]
 
@@ -199,7 +200,7 @@ class JointStateReader:
         if (
             self._layout
             and data.startswith(self._layout, BODY + 8)
-            and data[:2] in _LITTLE_ENDIAN_CDR
+            and is_plain_little_endian(data)
         ):
             sec, nsec = _STAMP.unpack_from(data, BODY)
             if nsec >= 1_000_000_000:
@@ -275,19 +276,19 @@ _FIXED_AFTER_HEADER = {
     "bogie_imu": 8 * (4 + 9 + 3 + 9 + 3 + 9),
     "speed": 48,
 }
-_ENCAPSULATIONS = (b"\x00\x00", b"\x00\x01", b"\x00\x02", b"\x00\x03")  # CDR / PL_CDR BE, LE
 
 
 def malformed_reason(kind: str, data: bytes) -> str | None:
     """Why ``data`` is not a message of the input ``kind`` (a TopicKind value), if it can be
     told from the bytes: what a diagnostic says instead of rclpy's "failed to deserialize".
-    None when the layout looks sound (big endian, or a fault only rclpy finds)."""
+    None when the layout looks sound, or is not plain little-endian CDR (big endian or a
+    parameter list: rclpy reads those), or the fault is one only rclpy finds."""
     size = len(data)
     if size < BODY:
         return f"{size} bytes, shorter than the encapsulation header"
-    if data[:2] not in _ENCAPSULATIONS:
+    if data[:2] not in XCDR1_IDS:
         return f"unknown encapsulation {data[:2].hex()} ({size} bytes)"
-    if data[:2] not in _LITTLE_ENDIAN_CDR:
+    if not is_plain_little_endian(data):
         return None
     if size == BODY:
         return "an encapsulation header alone (no message)"

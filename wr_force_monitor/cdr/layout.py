@@ -1,10 +1,7 @@
 """Byte layout of one CDR message of the types the vectorised reader decodes.
 
-CDR (XCDR1) as rclpy/Fast-CDR writes it: a 4-byte encapsulation header
-(``00 01 00 00`` = little-endian CDR), then the fields, each primitive aligned
-to its size *relative to the byte after the header*; a string is a uint32
-length (including the NUL) and its bytes; a sequence is a uint32 count and its
-elements, whose alignment is only applied when the sequence is not empty.
+CDR (XCDR1) as rclpy/Fast-CDR writes it, walked with the shared
+:class:`~wr_force_monitor.cdr.cursor.Reader` (the alignment rule lives there).
 
 :func:`layout_of` walks one message and returns where its float64 fields start
 (absolute offsets in the message) and which byte ranges fix that layout (string
@@ -15,18 +12,17 @@ same layout, so its fields can be read at the same offsets.
 
 from __future__ import annotations
 
-import struct
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Final
 
-from wr_force_monitor.cdr.encapsulation import HEADER_SIZE, is_plain_little_endian
+from wr_force_monitor.cdr.cursor import CdrError, Reader
+from wr_force_monitor.cdr.encapsulation import HEADER_SIZE
 
 ENCAPSULATION_HEADER: Final = HEADER_SIZE
-_U32 = struct.Struct("<I")
 
 
-class LayoutMismatchError(Exception):
+class LayoutMismatchError(CdrError):
     """The bytes do not walk as the type (big-endian, malformed, not this type)."""
 
 
@@ -44,74 +40,42 @@ class Layout:
     has_header: bool = True
 
 
-@dataclass
-class _Cursor:
-    data: bytes
-    pos: int = 0  # relative to the end of the encapsulation header
-    structure: list[tuple[int, int]] = field(default_factory=list)
+class _Cursor(Reader):
+    """The shared reader, noting the byte ranges (counts, lengths, names) that fix the layout."""
 
-    def _abs(self) -> int:
-        return self.pos + ENCAPSULATION_HEADER
+    error = LayoutMismatchError
+    __slots__ = ("structure",)
 
-    def align(self, size: int) -> None:
-        self.pos += (-self.pos) % size
+    def __init__(self, data: bytes) -> None:
+        super().__init__(data)
+        self.structure: list[tuple[int, int]] = [(0, ENCAPSULATION_HEADER)]
 
-    def _need(self, n: int) -> None:
-        if self._abs() + n > len(self.data):
-            raise LayoutMismatchError(
-                f"message ends at byte {len(self.data)}, needs {self._abs() + n}"
-            )
-
-    def u32(self, structural: bool = True) -> int:
-        self.align(4)
-        self._need(4)
-        start = self._abs()
-        (value,) = _U32.unpack_from(self.data, start)
+    def count(self, structural: bool = True) -> int:
+        value = self.u32()
         if structural:
-            self.structure.append((start, start + 4))
-        self.pos += 4
-        return int(value)
+            self.structure.append((self.at - 4, self.at))
+        return value
 
-    def string(self, content_structural: bool) -> str:
-        n = self.u32()
-        if n == 0:
-            raise LayoutMismatchError("CDR string without terminating NUL")
-        self._need(n)
-        start = self._abs()
-        raw = self.data[start : start + n]
-        if raw[-1] != 0:
-            raise LayoutMismatchError("CDR string without terminating NUL")
+    def text(self, content_structural: bool) -> str:
+        start, n = self.string_span()
+        self.structure.append((start - 4, start))  # its length
         if content_structural:
             self.structure.append((start, start + n))
-        self.pos += n
-        return raw[:-1].decode(errors="replace")
+        return bytes(self.data[start : start + n - 1]).decode(errors="replace")
 
-    def float64s(self, count: int) -> int:
-        if count == 0:
-            return self._abs()
-        self.align(8)
-        self._need(8 * count)
-        start = self._abs()
-        self.pos += 8 * count
-        return start
-
-    def float64_sequence(self) -> tuple[int, int]:
-        count = self.u32()
+    def sequence(self) -> tuple[int, int]:
+        count = self.count()
         return self.float64s(count), count
 
 
 def _start(data: bytes) -> _Cursor:
-    if not is_plain_little_endian(data):
-        raise LayoutMismatchError("not little-endian plain CDR")
-    cursor = _Cursor(data)
-    cursor.structure.append((0, ENCAPSULATION_HEADER))
-    return cursor
+    return _Cursor(data)
 
 
 def _header(c: _Cursor) -> None:
-    c.u32(structural=False)  # stamp.sec
-    c.u32(structural=False)  # stamp.nanosec
-    c.string(content_structural=False)  # frame_id: its length fixes the layout
+    c.count(structural=False)  # stamp.sec
+    c.count(structural=False)  # stamp.nanosec
+    c.text(content_structural=False)  # frame_id: its length fixes the layout
 
 
 def _fixed(data: bytes, blocks: tuple[tuple[str, int], ...]) -> Layout:
@@ -156,22 +120,22 @@ def point_stamped_layout(data: bytes) -> Layout:
 def joint_state_layout(data: bytes) -> Layout:
     c = _start(data)
     _header(c)
-    names = tuple(c.string(content_structural=True) for _ in range(c.u32()))
+    names = tuple(c.text(content_structural=True) for _ in range(c.count()))
     fields: dict[str, tuple[int, int]] = {}
     for name in ("position", "velocity", "effort"):
-        fields[name] = c.float64_sequence()
+        fields[name] = c.sequence()
     return Layout(len(data), fields, tuple(c.structure), names=names)
 
 
 def float64_multi_array_layout(data: bytes) -> Layout:
     c = _start(data)
     labels: list[str] = []
-    for _ in range(c.u32()):
-        labels.append(c.string(content_structural=True))
-        c.u32()  # size
-        c.u32()  # stride
-    c.u32()  # data_offset
-    fields = {"data": c.float64_sequence()}
+    for _ in range(c.count()):
+        labels.append(c.text(content_structural=True))
+        c.count()  # size
+        c.count()  # stride
+    c.count()  # data_offset
+    fields = {"data": c.sequence()}
     return Layout(len(data), fields, tuple(c.structure), names=tuple(labels), has_header=False)
 
 

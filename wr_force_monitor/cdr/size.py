@@ -5,15 +5,18 @@ as long as the type support's *estimated* size; the bytes past the real end of
 the message are uninitialised memory, up to a dozen of them. A message taken
 from the DDS wire (what rosbag2 records) ends at the real end, padded to 4 bytes,
 and strict readers (rosbags) refuse more than 3 trailing bytes. This module
-walks a message with the CDR rules (alignment relative to the byte after the
-4-byte encapsulation header; no alignment for an empty sequence) to find that
-end.
+walks a message with the CDR rules (:mod:`wr_force_monitor.cdr.cursor`:
+alignment relative to the byte after the 4-byte encapsulation header; no
+alignment for an empty sequence) to find that end.
 """
 
 from __future__ import annotations
 
 import re
 from typing import Any, Final
+
+from wr_force_monitor.cdr.cursor import align
+from wr_force_monitor.cdr.encapsulation import HEADER_SIZE
 
 _PRIMITIVE_SIZE: Final[dict[str, int]] = {
     "boolean": 1,
@@ -39,10 +42,6 @@ class UnsupportedFieldError(Exception):
     """A field type the sizer does not handle (the caller keeps rclpy's buffer)."""
 
 
-def _align(pos: int, size: int) -> int:
-    return pos + (-pos) % size
-
-
 class _Walk:
     """Walks a message, noting the alignment gaps (body-relative [start, stop))."""
 
@@ -50,7 +49,7 @@ class _Walk:
         self.gaps: list[tuple[int, int]] = []
 
     def align(self, pos: int, size: int) -> int:
-        aligned = _align(pos, size)
+        aligned = align(pos, size)
         if aligned != pos:
             self.gaps.append((pos, aligned))
         return aligned
@@ -122,7 +121,7 @@ def _message_end(w: _Walk, msg: Any, pos: int) -> int:
 
 def exact_length(msg: Any) -> int:
     """Bytes of the message's CDR serialization, encapsulation header included, no padding."""
-    return 4 + _message_end(_Walk(), msg, 0)
+    return HEADER_SIZE + _message_end(_Walk(), msg, 0)
 
 
 def trim_serialization(data: bytes, msg: Any) -> bytes:
@@ -134,13 +133,13 @@ def trim_serialization(data: bytes, msg: Any) -> bytes:
     """
     walk = _Walk()
     try:
-        end = 4 + _message_end(walk, msg, 0)
+        end = HEADER_SIZE + _message_end(walk, msg, 0)
     except UnsupportedFieldError:
         return data
-    if end > len(data) or end < 4:
+    if end > len(data) or end < HEADER_SIZE:
         return data  # the sizer disagrees with rclpy: keep rclpy's bytes
     out = bytearray(data[:end])
     for start, stop in walk.gaps:
-        out[4 + start : 4 + stop] = bytes(stop - start)
-    out += bytes(_align(end, 4) - end)
+        out[HEADER_SIZE + start : HEADER_SIZE + stop] = bytes(stop - start)
+    out += bytes(align(end, 4) - end)
     return bytes(out)

@@ -55,15 +55,18 @@ browser-deps:
 	  fi; \
 	fi
 
+# pytest-xdist: one worker per core (PYTEST_WORKERS=1 for a plain serial run); each module
+# (and each folder sharing a session fixture, test/conftest.py) stays on one worker.
+PYTEST_WORKERS ?= auto
 pytest: $(STAMP) browser-deps
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(PYTEST_WORKERS) --dist loadgroup
 
 test: lint typecheck pytest
 
 # The inner loop while editing: lint, and every test but the slow and DDS ones.
 test-fast: $(STAMP)
 	$(VENV)/bin/ruff check $(LINTED)
-	$(PY) -m pytest -q -m "not slow and not dds" -n auto
+	$(PY) -m pytest -q -m "not slow and not dds" -n $(PYTEST_WORKERS) --dist loadgroup
 
 bench: $(STAMP)
 	$(PY) benchmarks/run_all.py

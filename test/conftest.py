@@ -1,4 +1,5 @@
-"""Test-wide set-up: ament index inside the venv; the project's parameter file."""
+"""Test-wide set-up: ament index inside the venv; the project's parameter file; how
+pytest-xdist (``make test``: ``-n auto --dist loadgroup``) shares the tests out."""
 
 from __future__ import annotations
 
@@ -28,6 +29,26 @@ def write_params(path: Path, **sections: dict[str, Any]) -> Path:
         block.setdefault(name, {}).update(values)
     path.write_text(yaml.safe_dump(data, sort_keys=False))
     return path
+
+
+#: Folders whose modules share a session-scoped fixture: one xdist group (one worker), so
+#: the fixture is built once (test/evaluation: the synthetic grid of conftest.py).
+SHARED_SESSION_FIXTURE = {"test/evaluation"}
+
+
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Under ``--dist loadgroup`` the tests of one module run on one worker (its
+    module-scoped fixtures are built once), and so do the folders of
+    :data:`SHARED_SESSION_FIXTURE`; a test's own ``xdist_group`` mark wins. Without
+    xdist the marks change nothing."""
+    for item in items:
+        if item.get_closest_marker("xdist_group") is not None:
+            continue
+        path = item.path.relative_to(ROOT)
+        folder = path.parent.as_posix()
+        group = folder if folder in SHARED_SESSION_FIXTURE else path.as_posix()
+        item.add_marker(pytest.mark.xdist_group(group))
 
 
 @pytest.fixture

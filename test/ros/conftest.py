@@ -6,6 +6,7 @@ import itertools
 import os
 import threading
 import time
+import zlib
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import Any
@@ -19,8 +20,15 @@ _domains = itertools.count()
 
 
 def next_domain_id() -> int:
-    """A DDS domain for one test: distinct per test within a run, spread by the pid across runs."""
-    return 100 + (os.getpid() * 7 + next(_domains)) % 100
+    """A DDS domain for one test, among 100 .. 199: distinct per test within a run, also
+    between the pytest-xdist workers of one run (each has its own residue class modulo the
+    number of workers), spread by the run (xdist's run id, else the pid) across runs."""
+    workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    worker = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw"))
+    run = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    seed = zlib.crc32(run.encode()) if run else os.getpid() * 7
+    slots = 100 // workers
+    return 100 + worker + workers * ((seed + next(_domains)) % slots)
 
 
 def wait_for(

@@ -51,7 +51,7 @@ from test.live.synthetic import sensor_messages  # noqa: E402
 from wr_force_monitor.config.params import MonitorParams, load_params  # noqa: E402
 
 DOMAIN = 180 + os.getpid() % 20
-EXECUTOR = os.environ.get("BENCH_NODE_EXECUTOR", "events")
+EXECUTOR = os.environ.get("BENCH_NODE_EXECUTOR", "waitset")
 STAMP = struct.Struct("<iI")
 
 
@@ -119,7 +119,8 @@ def receive(params_file: Path, outputs: str, out_file: Path) -> int:
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     np.save(out_file, np.array([stamps, arrivals], dtype=np.int64))
-    return 0
+    sys.stdout.flush()
+    os._exit(0)  # not the interpreter's teardown of a busy EventsExecutor: it can hang
 
 
 def run_rate(

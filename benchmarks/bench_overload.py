@@ -9,10 +9,13 @@ at the end of the fall-back) it prints the node's RSS, its CPU share, the
 input rate actually sent, the safety vectors received per second, the lag of
 the newest one behind the newest input published (in stamp time; as seen by
 this process, whose publishing loop shares the GIL with its receiving thread:
-an upper bound), and the recorder's queue and drops (from /diagnostics); catch-up is the time after the rate falls back until the lag is
-under 50 ms and the recorder's queue under 1000 messages, both for good.
+an upper bound), the recorder's queue and drops, and the input messages the node
+never took (the inputs' ``dropped`` and ``lost`` counts, from /diagnostics);
+catch-up is the time after the rate falls back until the lag is under 50 ms and
+the recorder's queue under 1000 messages, both for good.
 
     .venv/bin/python benchmarks/bench_overload.py [--minutes 10] [--rate 1000] [--recover-s 60]
+        [--executor waitset|events|single]
 """
 
 from __future__ import annotations
@@ -35,6 +38,7 @@ sys.path.insert(0, str(ROOT))
 
 from test.live.synthetic import sensor_messages  # noqa: E402
 from wr_force_monitor.config.params import load_params  # noqa: E402
+from wr_force_monitor.ros.node import EXECUTORS  # noqa: E402
 
 DOMAIN = 140 + os.getpid() % 20
 STAMP = struct.Struct("<iI")
@@ -60,6 +64,7 @@ class Outputs:
         self.newest_ns = 0
         self.recorder: dict[str, str] = {}
         self.recorder_message = ""
+        self.inputs_dropped: dict[str, int] = {}  # per input topic: never taken by the node
         self.lock = threading.Lock()
 
     def on_safety(self, data: bytes) -> None:
@@ -74,6 +79,10 @@ class Outputs:
             if st.name == "wr_force_monitor: recorder":
                 self.recorder = {kv.key: kv.value for kv in st.values}
                 self.recorder_message = st.message
+            elif st.name.startswith("wr_force_monitor: input "):
+                values = {kv.key: kv.value for kv in st.values}
+                n = int(values.get("dropped", "0")) + int(values.get("lost", "0"))
+                self.inputs_dropped[st.hardware_id] = n
 
 
 def main() -> int:
@@ -81,7 +90,7 @@ def main() -> int:
     ap.add_argument("--minutes", type=float, default=10.0)
     ap.add_argument("--rate", type=float, default=1000.0, help="input rate during the overload")
     ap.add_argument("--recover-s", type=float, default=60.0)
-    ap.add_argument("--executor", choices=("events", "single"), default="events")
+    ap.add_argument("--executor", choices=EXECUTORS, default=EXECUTORS[0])
     args = ap.parse_args()
 
     import rclpy
@@ -146,7 +155,7 @@ def main() -> int:
         )
         print(
             "phase    t_min  RSS_MB  node_CPU_%  inputs_Hz  safety_per_s  lag_ms  rec_queued  "
-            "rec_dropped  load",
+            "rec_dropped  inputs_dropped  load",
             flush=True,
         )
         base_ns = time.time_ns()
@@ -166,7 +175,8 @@ def main() -> int:
                 f"{phase:8} {minute:5.1f}  {rss_mb(child.pid):6.1f}  "
                 f"{100 * (cpu - state['cpu']) / dt:10.1f}  {(sent - state['sent']) / dt / 22:9.0f}  "
                 f"{(n_out - state['out']) / dt:12.0f}  {lag_ms:6.1f}  {queued:10d}  "
-                f"{out.recorder.get('dropped', '?'):>11}  {os.getloadavg()[0]:4.1f}",
+                f"{out.recorder.get('dropped', '?'):>11}  {sum(out.inputs_dropped.values()):14d}  "
+                f"{os.getloadavg()[0]:4.1f}",
                 flush=True,
             )
             state.update(t0=now, cpu=cpu, sent=sent, out=n_out)

@@ -11,8 +11,11 @@ fault the table gives:
 - bad numbers: safety vectors published with a non-finite value, with |Q| or
   |Y| above 10 x the static wheel load, or for the stamp of the faulty sample
   on a wheelset that uses the faulted topic (a number from bad data); must be 0;
-- diagnostic: what /diagnostics said about it (the faulted topic's input
-  status; the wheelset's STALE status for a topic that stops);
+- diagnostic: what /diagnostics said about it: the faulted topic's input
+  status that first counts a bad message more than before the fault (its
+  counts, not its text, attribute it: two faults in a row can have the same
+  text), with the kinds counted; the wheelset's STALE status for a topic that
+  stops;
 - recovery: from the end of the fault to the last safety vector of the window
   that differs from the same stream without the fault (computed by the
   ROS-free core, relative 1e-3 on Q and Y; a missing vector counts as
@@ -279,10 +282,16 @@ def _older(window: list[Row], k: int, topic: str, rows_back: int) -> Any:
     return next(m for tt, tp, m in window if tp == topic and tt == t)
 
 
+#: (receive time, status name, hardware_id, level, message, KeyValues)
+Diagnostic = tuple[float, str, str, int, str, dict[str, str]]
+#: KeyValues of an input status that are not counts of bad messages
+NOT_BAD = frozenset({"accepted", "lost"})
+
+
 @dataclass
 class Received:
     safety: list[tuple[float, str, int, tuple[float, ...]]] = field(default_factory=list)
-    diagnostics: list[tuple[float, str, str, int, str]] = field(default_factory=list)
+    diagnostics: list[Diagnostic] = field(default_factory=list)
 
 
 def main() -> int:
@@ -383,7 +392,8 @@ def main() -> int:
             now = time.monotonic()
             for st in msg.status:
                 level = st.level[0] if isinstance(st.level, bytes) else int(st.level)
-                got.diagnostics.append((now, st.name, st.hardware_id, level, st.message))
+                values = {kv.key: kv.value for kv in st.values}
+                got.diagnostics.append((now, st.name, st.hardware_id, level, st.message, values))
 
         subs = [
             node.create_subscription(
@@ -462,7 +472,7 @@ def main() -> int:
                 bad += 1
             elif fault.topic and wid in users and stamp == fault_stamp and not fault.kept:
                 bad += 1  # a number for the faulty sample
-        diag = _diagnostic(got, fault, w_start, w_end + 1.5)
+        diag = _diagnostic(got, fault, w_start, w_end + 1.5, fault_time(fault, w_start))
         if fast:
             want = sum(1 for (_, st) in expected if first_fake <= st <= last_fake)
             rate = (n_plain / 22) / (w_end - w_start)
@@ -520,7 +530,17 @@ def _users(params: MonitorParams, topic: str) -> set[str]:
     return {wid for wid, _ in core.routes[topic].targets}
 
 
-def _diagnostic(got: Received, fault: Fault, t0: float, t1: float) -> str:
+def fault_time(fault: Fault, w_start: float) -> float:
+    """When the fault was sent (monotonic), from its window's start."""
+    return w_start + FAULT_ROW / 100.0
+
+
+def _bad_counts(d: Diagnostic) -> dict[str, int]:
+    return {k: int(v) for k, v in d[5].items() if k not in NOT_BAD and v.isdigit()}
+
+
+def _diagnostic(got: Received, fault: Fault, t0: float, t1: float, sent: float) -> str:
+    """The text /diagnostics gave for this fault (module docstring)."""
     seen = [d for d in got.diagnostics if t0 < d[0] <= t1]
     if fault.stale:
         stale = [d for d in seen if d[3] == 3]
@@ -531,13 +551,24 @@ def _diagnostic(got: Received, fault: Fault, t0: float, t1: float) -> str:
         last = rec[-1][4] if rec else "(no recorder status)"
         return f"recorder: {last}" + (f"; inputs: {'; '.join(sorted(inputs))}" if inputs else "")
 
-    def mine(d: tuple[float, str, str, int, str]) -> bool:
+    def mine(d: Diagnostic) -> bool:
         return d[2] == fault.topic and d[1].startswith("wr_force_monitor: input ")
 
-    before = [d[4] for d in got.diagnostics if d[0] < t0 and mine(d)]
-    after = [d[4] for d in seen if mine(d)]
-    new = [m for m in after if not before or m != before[-1]]  # this fault's, not the last one's
-    return new[0] if new else "(none: the sample is used)" if fault.kept else "(none seen)"
+    # the topic's counts just before the fault was sent (the statuses arrive once a second
+    # and immediately after a change; one published before the fault counts what came before)
+    before: dict[str, int] = {}
+    for d in got.diagnostics:
+        if d[0] < sent and mine(d):
+            before = _bad_counts(d)
+    for d in got.diagnostics:
+        if d[0] <= sent or d[0] > t1 or not mine(d):
+            continue
+        counts = _bad_counts(d)
+        grown = sorted(k for k, n in counts.items() if n > before.get(k, 0))
+        if grown:
+            kinds = ", ".join(f"{k} +{counts[k] - before.get(k, 0)}" for k in grown)
+            return f"{d[4]} [{kinds}]"
+    return "(none: the sample is used)" if fault.kept else "(no status counted it)"
 
 
 def _recovery(

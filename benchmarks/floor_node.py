@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -29,7 +30,8 @@ from rclpy.serialization import serialize_message
 from wr_force_monitor.config.params import load_params, wheelset_topics
 from wr_force_monitor.interface import NODE_NAME, contact_frame, resolve
 from wr_force_monitor.outputs import SAFETY_FIELDS
-from wr_force_monitor.ros.node import INPUT_QOS_PROFILE, OUTPUT_DEPTH, make_executor
+from wr_force_monitor.ros.node import EXECUTORS, INPUT_QOS_PROFILE, OUTPUT_DEPTH, make_executor
+from wr_force_monitor.ros.spinner import InputSpinner, input_callback_group
 
 STAMP_END = 12  # encapsulation (4) + stamp sec (4) + nanosec (4): same place in every output
 
@@ -37,7 +39,7 @@ STAMP_END = 12  # encapsulation (4) + stamp sec (4) + nanosec (4): same place in
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--params", type=Path, required=True)
-    ap.add_argument("--executor", default="events")
+    ap.add_argument("--executor", choices=EXECUTORS, default=EXECUTORS[0])
     args = ap.parse_args()
     from geometry_msgs.msg import TwistStamped, WrenchStamped
     from sensor_msgs.msg import Imu, JointState
@@ -46,6 +48,15 @@ def main() -> int:
     rclpy.init()
     node = Node(NODE_NAME)
     subs = []
+    loop = args.executor == "waitset"
+    group = input_callback_group() if loop else None
+
+    def subscribe(ty: type, topic: str, cb: Callable[[bytes], None]) -> None:
+        subs.append(
+            node.create_subscription(
+                ty, topic, cb, INPUT_QOS_PROFILE, raw=True, callback_group=group
+            )
+        )
 
     def ignore(data: bytes) -> None:
         return None
@@ -75,25 +86,29 @@ def main() -> int:
     for ws in params.vehicle.wheelsets:
         wt = wheelset_topics(params, ws.id)
         for topic in (wt.left_imu, wt.right_imu):
-            subs.append(node.create_subscription(Imu, topic, ignore, INPUT_QOS_PROFILE, raw=True))
-        subs.append(
-            node.create_subscription(
-                JointState, wt.deflection, answer(ws.id), INPUT_QOS_PROFILE, raw=True
-            )
-        )
+            subscribe(Imu, topic, ignore)
+        subscribe(JointState, wt.deflection, answer(ws.id))
         bogies.add(wt.bogie_imu)
     for topic in sorted(bogies):
-        subs.append(node.create_subscription(Imu, topic, ignore, INPUT_QOS_PROFILE, raw=True))
-    speed = resolve(params.inputs.speed_topic, "/")
-    subs.append(node.create_subscription(TwistStamped, speed, ignore, INPUT_QOS_PROFILE, raw=True))
-    ex = make_executor(args.executor)
-    ex.add_node(node)
+        subscribe(Imu, topic, ignore)
+    subscribe(TwistStamped, resolve(params.inputs.speed_topic, "/"), ignore)
+    spinner = None
+    if loop:
+        spinner = InputSpinner(node, subs, lock=threading.Lock(), on_dropped=lambda t, n: None)
+    else:
+        ex = make_executor(args.executor)
+        ex.add_node(node)
     try:
         while rclpy.ok():
-            ex.spin_once(timeout_sec=0.2)
+            if spinner is not None:
+                spinner.spin_once(0.2)
+            else:
+                ex.spin_once(timeout_sec=0.2)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
+        if spinner is not None:
+            spinner.shutdown()
         node.destroy_node()  # type: ignore[no-untyped-call]
         rclpy.try_shutdown()
     return 0

@@ -57,7 +57,17 @@ MAY_IMPORT: dict[str, set[str]] = {
     "evaluation": {"evaluation", "offline", "sim", "interface", "bag", "config", "core"}
     | {"outputs", "constants", "errors", "progress", "__init__"},
     # fleet tasks run on plain Dask workers: the offline estimator, no ROS graph, no node
-    "fleet": {"fleet", "offline", "bag", "config", "core", "constants", "errors", "__init__"},
+    "fleet": {
+        "fleet",
+        "offline",
+        "bag",
+        "config",
+        "core",
+        "constants",
+        "errors",
+        "interface",
+        "__init__",
+    },
     "cli": {
         "cli",
         "fleet",

@@ -117,6 +117,18 @@ def output_topics(wheelset_ids: list[str], namespace: str = NODE_NAMESPACE) -> l
     return [*out, alarms_topic(namespace), DIAGNOSTICS_TOPIC]
 
 
+# -- recordings -----------------------------------------------------------------------
+#: MCAP metadata record of a recording's vehicle and where on the line it began
+#: (docs/fleet.md): the node's recorder writes it into every file, the fleet analysis
+#: reads it. Keys: the vehicle's name, the chainage [m] of the vehicle's reference point
+#: (wheelset positions are measured behind it) at the file's first sample, the direction
+#: of travel along the line's chainage.
+RUN_METADATA: Final = "run"
+RUN_VEHICLE_KEY: Final = "vehicle"
+RUN_START_CHAINAGE_KEY: Final = "start_chainage_m"
+RUN_DIRECTION_KEY: Final = "direction"
+RUN_DIRECTIONS: Final = ("increasing", "decreasing")
+
 # -- the reference model's truth ------------------------------------------------------
 TRUTH_PREFIX: Final = "/truth"
 

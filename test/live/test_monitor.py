@@ -264,3 +264,47 @@ def test_serialized_inputs_give_the_same_results(params: MonitorParams) -> None:
         from_raw += got
     assert from_raw == from_msgs
     assert core.checks["/speed"].bad["negative_speed"] == 1
+
+
+def test_run_record_names_the_vehicle_and_where_it_is(
+    params: MonitorParams, tmp_path: Path
+) -> None:
+    """The recorder's run record: the vehicle, and with a track file the reference
+    point's chainage (start + distance travelled so far, as the node places wheelsets)."""
+    from dataclasses import replace
+
+    from wr_force_monitor.config.track_file import TrackGeometryFile
+    from wr_force_monitor.interface import (
+        RUN_DIRECTION_KEY,
+        RUN_START_CHAINAGE_KEY,
+        RUN_VEHICLE_KEY,
+    )
+    from wr_force_monitor.outputs import FIELD_INDEX
+
+    estimate = MonitorCore(params, started_ns=0)
+    assert estimate.run_record() == {}  # no vehicle id, no location without a track file
+    s = np.linspace(-30.0, 400.0, 60)
+    TrackGeometryFile(s, np.zeros_like(s), np.zeros_like(s)).write(tmp_path / "track.csv")
+    located = replace(
+        params,
+        track=replace(
+            params.track, source="file", file=str(tmp_path / "track.csv"), start_chainage_m=120.0
+        ),
+        recorder=replace(params.recorder, vehicle_id="T7"),
+    )
+    core = MonitorCore(located, started_ns=0)
+    assert core.run_record() == {
+        RUN_VEHICLE_KEY: "T7",
+        RUN_START_CHAINAGE_KEY: "120.000",
+        RUN_DIRECTION_KEY: "increasing",
+    }
+    results = []
+    for t, topic, m in sensor_messages(located, 200, seed=2):
+        if not topic.startswith("/bogie"):
+            results += core.on_message(topic, m, t)
+    first = next(iter(core.wheelsets))
+    last = [r for r in results if r.wheelset_id == first][-1]
+    travelled = last.values[FIELD_INDEX["distance_m"]]
+    assert travelled > 10.0
+    record = core.run_record()
+    assert float(record[RUN_START_CHAINAGE_KEY]) == pytest.approx(120.0 + travelled, abs=1e-3)

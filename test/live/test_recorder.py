@@ -145,7 +145,8 @@ def test_a_stuck_disk_never_blocks_the_caller_and_drops_the_oldest(tmp_path: Pat
     data = serialize_message(speed(1, 1.0))
     for i in range(1000):  # returns at once although nothing can be written
         rec.record_serialized("/speed", "geometry_msgs/msg/TwistStamped", data, i, i)
-    assert rec.queued <= 100 and rec.dropped >= 900 - 10  # a few may be in the writer's hands
+    # up to a queue's worth may be in the writer's hands (it takes the queue as one batch)
+    assert rec.queued <= 100 and rec.dropped >= 1000 - 2 * 100
     level, message, keys = rec.status()
     assert level == WARN and "dropped (oldest first)" in message
     assert dict(keys)["dropped"] == str(rec.dropped)
@@ -157,3 +158,47 @@ def test_a_stuck_disk_never_blocks_the_caller_and_drops_the_oldest(tmp_path: Pat
     reader = make_reader(io.BytesIO(disk.final))
     log_times = [m.log_time for _, _, m in reader.iter_messages()]
     assert log_times[-1] == 999 and log_times == sorted(log_times)  # the newest were kept
+
+
+def test_every_file_carries_its_own_run_record(tmp_path: Path) -> None:
+    """Rotated files each get the run record of the moment they begin (read back with
+    mcap's own reader)."""
+    asked: list[int] = []
+
+    def run_record(first_log_time_ns: int) -> dict[str, str]:
+        asked.append(first_log_time_ns)
+        return {"vehicle": "T7", "start_chainage_m": f"{100.0 + len(asked):.3f}"}
+
+    rec = NodeRecorder(
+        rp(tmp_path / "rec", max_duration_s=1.0),
+        {"/speed"},
+        {"/speed": SENSOR_DATA_QOS},
+        {"wr_force_monitor": {"node": "/wr_force_monitor"}},
+        run_metadata=run_record,
+    )
+    data = serialize_message(speed(1, 1.0))
+    for i in range(30):  # 0.1 s apart: 3 s of log time, a new file every second
+        rec.record_serialized("/speed", "geometry_msgs/msg/TwistStamped", data, i * 10**8, i)
+        assert rec.flush()  # one batch per message: the rotation is checked per batch
+    rec.close()
+    files = sorted((tmp_path / "rec").glob("*.mcap"))
+    assert len(files) == 3
+    for k, path in enumerate(files):
+        with path.open("rb") as f:
+            meta = {m.name: m.metadata for m in make_reader(f).iter_metadata()}
+        assert meta["run"] == {"vehicle": "T7", "start_chainage_m": f"{101.0 + k:.3f}"}
+        assert meta["wr_force_monitor"] == {"node": "/wr_force_monitor"}
+    assert asked == [0, 10 * 10**8, 20 * 10**8]
+
+
+def test_no_run_record_when_there_is_nothing_to_say(tmp_path: Path) -> None:
+    rec = NodeRecorder(
+        rp(tmp_path / "rec"), {"/speed"}, {"/speed": SENSOR_DATA_QOS}, run_metadata=lambda t: {}
+    )
+    rec.record_serialized(
+        "/speed", "geometry_msgs/msg/TwistStamped", serialize_message(speed(1, 1.0)), 1, 1
+    )
+    rec.close()
+    (path,) = sorted((tmp_path / "rec").glob("*.mcap"))
+    with path.open("rb") as f:
+        assert "run" not in {m.name for m in make_reader(f).iter_metadata()}

@@ -148,6 +148,18 @@ def start_node(session: RosSession, params_file: Path, *extra: str, **kwargs: An
     return session.add(node)
 
 
+def feed_all(feeder: Feeder, out: Collector, messages: list[Any], n: int) -> None:
+    """Publish (paced by the node's outputs) and wait for ws6's ``n`` safety vectors
+    (two may be lost on the way)."""
+    feeder.publish(messages, done=lambda: len(out.safety["ws6"]))
+    wait_for(
+        lambda: len(out.safety["ws6"]) >= n - 2,
+        20.0,
+        "the safety vectors of ws6",
+        progress=lambda: len(out.safety["ws6"]),
+    )
+
+
 def stamp_of(msg: Any) -> int:
     return int(msg.header.stamp.sec) * 1_000_000_000 + int(msg.header.stamp.nanosec)
 
@@ -167,14 +179,8 @@ def test_outputs_match_the_core_and_flange_climb_alarm_raises_and_clears(
     feeder.wait_connected()
     out.wait_connected()
     wait_for(lambda: out.alarms, 10.0, "the first (STALE) alarms")  # transient local seen
-    feeder.publish(messages, done=lambda: len(out.safety["ws6"]))
     n = len(batch["ws1"].t_s)
-    wait_for(
-        lambda: len(out.safety["ws6"]) >= n - 2,
-        20.0,
-        "the safety vectors of ws6",
-        progress=lambda: len(out.safety["ws6"]),
-    )
+    feed_all(feeder, out, messages, n)
 
     for wid, e in batch.items():
         for side, Q, Y in (("left", e.Q_L, e.Y_L), ("right", e.Q_R, e.Y_R)):

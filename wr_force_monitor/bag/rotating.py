@@ -13,10 +13,13 @@ from __future__ import annotations
 import contextlib
 import datetime as dt
 import os
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import TracebackType
 from typing import Any
+
+import numpy as np
+import numpy.typing as npt
 
 from wr_force_monitor.bag.errors import BagError
 from wr_force_monitor.bag.qos import OfferedQos
@@ -46,7 +49,10 @@ class RotatingBagWriter:
         opener: Opener | None = None,
         write_metadata_yaml: bool = True,
         fsync: bool = False,
+        file_metadata: Callable[[int], Mapping[str, Mapping[str, str]]] | None = None,
     ) -> None:
+        """``file_metadata(first log time)``: metadata records of each new file beyond
+        ``metadata`` (e.g. where the vehicle was when the file began)."""
         if max_file_size_bytes < 0:
             raise BagError(f"max_file_size_bytes = {max_file_size_bytes} must be >= 0")
         if max_duration_s < 0:
@@ -63,6 +69,7 @@ class RotatingBagWriter:
         self._qos: dict[str, OfferedQos] = dict(qos or {})
         self._opener = opener
         self._fsync = fsync
+        self._file_metadata = file_metadata
         self._write_metadata_yaml = write_metadata_yaml and opener is None
         self.files: list[Path] = []
         self._writer: BagWriter | None = None
@@ -105,11 +112,14 @@ class RotatingBagWriter:
     def _open_next(self, log_time_ns: int) -> BagWriter:
         self._close_current()
         path = self.folder / file_name(self.prefix, log_time_ns, len(self.files))
+        metadata = dict(self.metadata)
+        if self._file_metadata is not None:
+            metadata.update({k: dict(v) for k, v in self._file_metadata(log_time_ns).items()})
         writer = BagWriter(
             path,
             compression=self.compression,
             chunk_size=self.chunk_size,
-            metadata=self.metadata,
+            metadata=metadata,
             qos=self._qos,
             opener=self._opener,
             fsync=self._fsync,
@@ -159,6 +169,28 @@ class RotatingBagWriter:
         try:
             self._current(log_time_ns).write_serialized(
                 topic, type_name, data, log_time_ns, publish_time_ns
+            )
+        except BagWriteError as exc:
+            raise self._fail(exc) from exc
+
+    def write_serialized_batch(
+        self,
+        topics: Sequence[str],
+        type_names: Sequence[str],
+        topic_index: npt.ArrayLike,
+        datas: Sequence[bytes],
+        log_times_ns: npt.ArrayLike,
+        publish_times_ns: npt.ArrayLike | None = None,
+    ) -> None:
+        """:meth:`BagWriter.write_serialized_batch` into the current file; the rotation
+        limits are checked once per batch (at its first log time)."""
+        self._checked()
+        if len(datas) == 0:
+            return
+        first = int(np.min(np.asarray(log_times_ns)))
+        try:
+            self._current(first).write_serialized_batch(
+                topics, type_names, topic_index, datas, log_times_ns, publish_times_ns
             )
         except BagWriteError as exc:
             raise self._fail(exc) from exc

@@ -25,9 +25,11 @@ def register(subparsers: Any) -> None:
     add_params_argument(p)
     p.add_argument(
         "--executor",
-        choices=("events", "single"),
-        default="events",
-        help="rclpy executor: events (EventsExecutor, lower overhead) or single",
+        choices=("waitset", "events", "single"),
+        default="waitset",
+        help="how the node is spun: waitset (its own loop over the inputs, memory bounded "
+        "under overload; the default), events (rclpy's EventsExecutor, unbounded handler "
+        "queue under overload) or single (SingleThreadedExecutor)",
     )
     p.add_argument(
         "--ros-args",

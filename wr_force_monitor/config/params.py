@@ -114,6 +114,7 @@ class RecorderParams:
     compression: str
     chunk_size_kb: float
     queue_length: int = 20000  # messages waiting for the writer thread; then oldest dropped
+    vehicle_id: str = ""  # the vehicle's name in each file's run record ("" = not written)
 
 
 @dataclass(frozen=True)
@@ -458,6 +459,7 @@ def _recorder(sec: Section) -> RecorderParams:
         compression=sec.string("compression", "zstd", choices=("zstd", "lz4", "none")),
         chunk_size_kb=sec.number("chunk_size_kb", 1024.0, gt=0.0),
         queue_length=sec.integer("queue_length", RecorderParams.queue_length, ge=1),
+        vehicle_id=sec.string("vehicle_id", RecorderParams.vehicle_id).strip(),
     )
     sec.finish()
     return rp

@@ -47,7 +47,10 @@ REFUSALS = (
     "stamp_backwards",
     "duplicate_stamp",
 )
-NOTES = ("negative_speed", "frame_id", "clock_reset", "lost")  # lost: by DDS, on the way
+#: lost: reported lost on the way by DDS; dropped: never taken by the node (the gaps in the
+#: publisher's sequence numbers: overwritten in the node's input queue while it was behind,
+#: or lost on the way), so dropped >= lost on a topic with one publisher
+NOTES = ("negative_speed", "frame_id", "clock_reset", "lost", "dropped")
 BAD_KINDS = REFUSALS + NOTES
 
 

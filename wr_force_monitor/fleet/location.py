@@ -33,17 +33,18 @@ from typing import Final
 import numpy as np
 import numpy.typing as npt
 
+from wr_force_monitor import interface
 from wr_force_monitor.bag.series import PointArrays, TopicArrays
 from wr_force_monitor.errors import InputDataError
 
 FloatArray = npt.NDArray[np.float64]
 
-#: MCAP metadata record with the run's vehicle and location, and its keys.
-RUN_METADATA: Final = "run"
-VEHICLE_KEY: Final = "vehicle"
-START_CHAINAGE_KEY: Final = "start_chainage_m"
-DIRECTION_KEY: Final = "direction"
-DIRECTIONS: Final = ("increasing", "decreasing")
+#: MCAP metadata record with the run's vehicle and location, and its keys (interface.py).
+RUN_METADATA: Final = interface.RUN_METADATA
+VEHICLE_KEY: Final = interface.RUN_VEHICLE_KEY
+START_CHAINAGE_KEY: Final = interface.RUN_START_CHAINAGE_KEY
+DIRECTION_KEY: Final = interface.RUN_DIRECTION_KEY
+DIRECTIONS: Final = interface.RUN_DIRECTIONS
 UNKNOWN_VEHICLE: Final = "unknown"
 UNKNOWN_DIRECTION: Final = "-"
 POSITION_TOPIC: Final = "/track_position"

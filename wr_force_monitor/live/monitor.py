@@ -29,7 +29,12 @@ from wr_force_monitor.cdr.inputs import (
 from wr_force_monitor.config.params import MonitorParams, wheelset_topics
 from wr_force_monitor.config.track_file import TrackGeometryFile
 from wr_force_monitor.core.safety import STALE, SafetyParams
-from wr_force_monitor.interface import resolve
+from wr_force_monitor.interface import (
+    RUN_DIRECTION_KEY,
+    RUN_START_CHAINAGE_KEY,
+    RUN_VEHICLE_KEY,
+    resolve,
+)
 from wr_force_monitor.live.matching import INPUT_LABELS, Input, MatchedSample, WheelsetMatcher
 from wr_force_monitor.live.pipeline import WheelsetPipeline
 from wr_force_monitor.live.validation import (
@@ -361,6 +366,28 @@ class MonitorCore:
             raise RuntimeError(f"{wid}: no sample yet")  # pragma: no cover - callers check
         vmap = dict(zip(SAFETY_FIELDS, st.last_values, strict=True))
         return status_fields(wid, vmap, st.pipeline.safety, st.stamp_ns)
+
+    def run_record(self) -> dict[str, str]:
+        """The recorder's ``run`` metadata record for a file that begins now.
+
+        The vehicle (``recorder.vehicle_id``, when set) and, with ``track.source:
+        file``, where the vehicle's reference point is on the line: the node places a
+        wheelset at ``track.start_chainage_m + s - position_m`` (s its distance
+        travelled), so the reference point is at ``start_chainage_m + s``, towards
+        increasing chainage (the direction the node's track lookup assumes). With the
+        onboard track estimate the node does not know where it is: no location.
+        The distance is that of the newest sample of the first wheelset.
+        """
+        out: dict[str, str] = {}
+        vehicle = self.params.recorder.vehicle_id
+        if vehicle:
+            out[RUN_VEHICLE_KEY] = vehicle
+        if self.params.track.source == "file":
+            first = next(iter(self.wheelsets.values()))
+            chainage = self.params.track.start_chainage_m + first.pipeline.distance_m
+            out[RUN_START_CHAINAGE_KEY] = f"{chainage:.3f}"
+            out[RUN_DIRECTION_KEY] = "increasing"
+        return out
 
     def input_counts(self, wid: str) -> list[tuple[str, str]]:
         """KeyValues: accepted and bad messages per input of the wheelset."""

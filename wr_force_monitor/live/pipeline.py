@@ -117,6 +117,11 @@ class WheelsetPipeline:
             self.last_output = out
         return out
 
+    @property
+    def distance_m(self) -> float:
+        """Distance travelled up to the newest sample (0 before the first)."""
+        return self._distance.distance_m
+
     def is_stale(self, now_ns: int, started_ns: int) -> bool:
         """No complete sample for ``inputs.stale_timeout_s`` (since start when none yet)."""
         last = self.last_complete_received_ns

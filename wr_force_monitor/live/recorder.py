@@ -10,13 +10,22 @@ Writing (chunking, compression, flushing to disk) happens in a writer thread:
 the node's callbacks only append to a bounded queue (``recorder.queue_length``
 messages). When the writer falls behind and the queue is full, the oldest
 queued message is dropped (counted, reported as WARN): the estimator is never
-held up by the disk.
+held up by the disk. The writer wakes every ``WRITER_PERIOD_S`` and writes what
+has been queued as one batch (``RotatingBagWriter.write_serialized_batch``: the
+record headers packed with numpy), so it holds the interpreter lock for a short
+burst per period instead of some microseconds of Python per message, which
+would delay the node's callbacks.
 
 An input topic is recorded with the QoS its publisher offered (as ``ros2 bag
 record`` does, so that ``play`` re-offers it): ``offered_qos`` is asked once, at
 the topic's first recorded message, when discovery has matched the publisher;
 the node's own subscription profile stays the fallback. The answer is handed to
-the writer thread with that message (the writer is only touched by its thread).
+the writer thread with that message (the writer is only touched by its thread),
+which applies it before the batch holding that message.
+
+Each file's ``run`` metadata record (``run_metadata``, read when the file is
+opened) tells the fleet analysis which vehicle recorded it and where it was
+(docs/fleet.md).
 """
 
 from __future__ import annotations
@@ -28,6 +37,8 @@ from collections import deque
 from collections.abc import Callable, Iterable, Mapping
 from typing import Any
 
+import numpy as np
+
 from wr_force_monitor.bag.errors import BagError
 from wr_force_monitor.bag.qos import OfferedQos
 from wr_force_monitor.bag.rotating import RotatingBagWriter
@@ -37,9 +48,13 @@ from wr_force_monitor.core.safety import ERROR, OK, WARN
 from wr_force_monitor.outputs import StatusFields
 
 STATUS_NAME = "wr_force_monitor: recorder"
-#: How long the writer thread sleeps when its queue is empty [s] (what a message can
-#: wait before it is written; the queue holds seconds of messages).
-WRITER_IDLE_S = 0.02
+#: The metadata record naming the vehicle and where the file began (fleet/location.py
+#: reads it; the keys are defined there and in ``outputs.run_record``).
+RUN_RECORD = "run"
+#: How often the writer thread writes what is queued [s] (what a message can wait before
+#: it is written; the queue holds seconds of messages). 4000 messages a second at the
+#: nominal rate make batches of 200.
+WRITER_PERIOD_S = 0.05
 #: (topic, type name or None for a message object, data or message, log time, publish time)
 _Job = tuple[str, str | None, Any, int, int]
 
@@ -75,7 +90,10 @@ class NodeRecorder:
         *,
         opener: Opener | None = None,
         offered_qos: Callable[[str], OfferedQos | None] | None = None,
+        run_metadata: Callable[[int], Mapping[str, str]] | None = None,
     ) -> None:
+        """``run_metadata(first log time)``: each file's ``run`` record (omitted when it
+        returns an empty mapping)."""
         self.params = params
         self._offered_qos = offered_qos
         self._asked: set[str] = set()  # topics whose publisher's QoS was asked for
@@ -90,6 +108,7 @@ class NodeRecorder:
         self._capacity = max(1, params.queue_length)
         self._wake = threading.Event()
         self._stop = False
+        self._writing = False  # a batch taken from the queue is being written
         self._thread: threading.Thread | None = None
         if not params.enabled:
             return
@@ -103,6 +122,7 @@ class NodeRecorder:
                 metadata=metadata,
                 qos={t: q for t, q in qos.items() if t in self.topics},
                 opener=opener,
+                file_metadata=None if run_metadata is None else _run_record(run_metadata),
             )
         except BagError as exc:
             self.error = str(exc)
@@ -150,34 +170,62 @@ class NodeRecorder:
     def _write_loop(self) -> None:
         q, w = self._queue, self._writer
         assert w is not None
+        index: dict[str, int] = {}  # topic -> its position in topics / type names
+        topics: list[str] = []
+        type_names: list[str] = []
         while True:
             if not q:
                 if self._stop:
                     return
-                self._wake.wait(WRITER_IDLE_S)
+                self._wake.wait(WRITER_PERIOD_S)
                 self._wake.clear()
                 continue
-            topic, type_name, data, log_ns, pub_ns = q.popleft()
+            self._writing = True
+            batch = [q.popleft() for _ in range(len(q))]
             if self.error is not None:
+                self._writing = False
                 continue  # stopped by an error: discard what is still queued
             try:
-                if self._pending_qos:
+                # asked before their messages were queued: in force before this batch
+                for topic in list(self._pending_qos):
                     qos = self._pending_qos.pop(topic, None)
                     if qos is not None:
                         w.set_qos(topic, qos)
-                if type_name is None:
-                    w.write(topic, data, log_ns)
-                else:
-                    w.write_serialized(topic, type_name, data, log_ns, pub_ns)
-                self.messages += 1
+                for topic, type_name, data, log_ns, _ in batch:
+                    if type_name is None:  # a message object (rare): serialized one by one
+                        w.write(topic, data, log_ns)
+                        self.messages += 1
+                serialized = [job for job in batch if job[1] is not None]
+                for topic, type_name, *_ in serialized:
+                    assert type_name is not None
+                    if topic not in index or type_names[index[topic]] != type_name:
+                        index[topic] = len(topics)
+                        topics.append(topic)
+                        type_names.append(type_name)
+                if serialized:
+                    w.write_serialized_batch(
+                        topics,
+                        type_names,
+                        np.fromiter((index[j[0]] for j in serialized), np.int64, len(serialized)),
+                        [j[2] for j in serialized],
+                        np.fromiter((j[3] for j in serialized), np.int64, len(serialized)),
+                        np.fromiter((j[4] for j in serialized), np.int64, len(serialized)),
+                    )
+                    self.messages += len(serialized)
             except BagError as exc:
                 self.error = str(exc)
+            self._writing = False
+            if not self._stop:
+                self._wake.wait(WRITER_PERIOD_S)  # let the batch grow: one burst per period
+                self._wake.clear()
 
     def flush(self, timeout_s: float = 10.0) -> bool:
         """Wait until the queue is written (tests, shutdown); False on timeout."""
         end = time.monotonic() + timeout_s
         self._wake.set()
-        while self._queue and self._thread is not None and self._thread.is_alive():
+        while (
+            (self._queue or self._writing) and self._thread is not None and self._thread.is_alive()
+        ):
             if time.monotonic() > end:
                 return False
             time.sleep(0.005)
@@ -225,3 +273,13 @@ class NodeRecorder:
             w.close()
         except BagError as exc:
             self.error = str(exc)
+
+
+def _run_record(
+    run_metadata: Callable[[int], Mapping[str, str]],
+) -> Callable[[int], dict[str, dict[str, str]]]:
+    def records(first_log_time_ns: int) -> dict[str, dict[str, str]]:
+        run = dict(run_metadata(first_log_time_ns))
+        return {RUN_RECORD: run} if run else {}
+
+    return records

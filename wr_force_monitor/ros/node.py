@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import gc
 import sys
+import threading
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, fields
@@ -66,6 +67,7 @@ from wr_force_monitor.outputs import (
     status_record,
     wrench_values,
 )
+from wr_force_monitor.ros.spinner import InputSpinner, input_callback_group
 
 #: Alarms: reliable, transient local, small depth (late joiners see the current state).
 ALARM_QOS_PROFILE = QoSProfile(  # type: ignore[no-untyped-call]
@@ -148,7 +150,11 @@ class _WheelsetOutputs:
 
 
 class MonitorNode(Node):
-    """Wheel-rail force monitor; raises ConfigError on bad parameters at start-up."""
+    """Wheel-rail force monitor; raises ConfigError on bad parameters at start-up.
+
+    With ``input_loop`` the input subscriptions and the staleness check are left to
+    :meth:`input_spinner` (``--executor waitset``); otherwise any executor spins them.
+    """
 
     def __init__(
         self,
@@ -157,6 +163,7 @@ class MonitorNode(Node):
         parameter_overrides: list[Parameter] | None = None,
         recorder_opener: Opener | None = None,
         cli_args: list[str] | None = None,
+        input_loop: bool = False,
     ) -> None:
         super().__init__(
             NODE_NAME,
@@ -212,6 +219,8 @@ class MonitorNode(Node):
             },
             opener=recorder_opener,
             offered_qos=self._publisher_qos,
+            # read by the writer thread when it opens a file (plain float reads)
+            run_metadata=lambda first_log_time_ns: self.core.run_record(),
         )
         # The recorder's topic set is fixed at start (a write error only stops it), so a
         # topic it does not take skips the recorder calls altogether on the hot path.
@@ -222,6 +231,11 @@ class MonitorNode(Node):
         )
         # Inputs arrive serialized: the needed fields are read from the bytes (rclpy's
         # deserialization only for an unexpected layout) and recorded as received.
+        #: the input callbacks, the staleness check and run-time parameter changes hold it
+        #: (they run in two threads under InputSpinner; uncontended otherwise)
+        self.lock = threading.Lock()
+        self._input_loop = input_loop
+        group = input_callback_group() if input_loop else None
         self._subs = []
         for topic, route in self.core.routes.items():
             msg_type = _message_type(route.kind)
@@ -233,13 +247,18 @@ class MonitorNode(Node):
                     cb,
                     INPUT_QOS_PROFILE,
                     raw=True,
+                    callback_group=group,
+                    # under InputSpinner the sequence gaps count every message never
+                    # taken (lost ones included): no event per lost message in a second
+                    # thread, which under overload would wake it for each
                     event_callbacks=SubscriptionEventCallbacks(
-                        message_lost=self._lost_callback(topic)
+                        message_lost=None if input_loop else self._lost_callback(topic)
                     ),
                 )
             )
         self.add_on_set_parameters_callback(self._on_set_parameters)
-        self._timer = self.create_timer(self._node_parameter("check_period_s"), self._on_timer)
+        if not input_loop:
+            self._timer = self.create_timer(self._node_parameter("check_period_s"), self._on_timer)
         self._log().info(
             f"monitoring {len(self.core.wheelsets)} wheelsets on {len(self.core.routes)} "
             f"input topics; {self.recorder.status()[1]}"
@@ -361,6 +380,22 @@ class MonitorNode(Node):
 
         return on_input
 
+    def input_spinner(self) -> InputSpinner:
+        """The loop that takes this node's inputs and runs its staleness check (``input_loop``)."""
+        if not self._input_loop:
+            raise RuntimeError("the node was made without input_loop=True")
+        return InputSpinner(
+            self,
+            self._subs,
+            lock=self.lock,
+            on_dropped=self._count_dropped,
+            periodic=(self._node_parameter("check_period_s"), self._on_timer),
+        )
+
+    def _count_dropped(self, topic: str, n: int) -> None:
+        # counted, not a refusal: it does not hide the topic's last problem
+        self.core.checks[topic].bad["dropped"] += n
+
     def _lost_callback(self, topic: str) -> Callable[[Any], None]:
         """Messages the middleware reports lost on the way to this subscription: counted."""
         check = self.core.checks[topic]
@@ -456,14 +491,17 @@ class MonitorNode(Node):
         """One status per input topic that ever had a bad message (WARN while recent)."""
         out = []
         for topic, check in self.core.checks.items():
-            problem, lost = check.last_problem, check.bad["lost"]
-            if problem is None and not lost:
+            problem, lost, dropped = check.last_problem, check.bad["lost"], check.bad["dropped"]
+            if problem is None and not lost and not dropped:
                 continue
             recent = problem is not None and now - problem[0] <= REPORT_PERIOD_NS
             keys = [("accepted", str(check.accepted))]
             keys += [(k, str(n)) for k, n in sorted(check.bad.items()) if n]
             text = f"{topic}: " + (problem[2] if problem is not None else "no bad message")
-            if lost:
+            if dropped:
+                text += f" ({dropped} messages never taken: dropped oldest first while behind"
+                text += f", or lost on the way; {lost} reported lost by DDS)"
+            elif lost:
                 text += f" ({lost} messages lost on the way, reported by DDS)"
             fields = (WARN if recent else OK, text, keys)
             out.append(status_record(topic, fields, f"{NODE_NAME}: input {topic}"))
@@ -484,6 +522,10 @@ class MonitorNode(Node):
             self._report_bad_inputs(now)
 
     def _on_set_parameters(self, changes: list[Parameter]) -> SetParametersResult:
+        with self.lock:  # under InputSpinner this runs in the executor's thread
+            return self._set_parameters(changes)
+
+    def _set_parameters(self, changes: list[Parameter]) -> SetParametersResult:
         flat = {p.name: p.value for p in changes}
         schema = {k: v for k, v in flat.items() if is_schema_parameter(k)}
         others = [k for k in flat if not is_schema_parameter(k)]
@@ -544,12 +586,14 @@ class MonitorNode(Node):
         super().destroy_node()  # type: ignore[no-untyped-call]
 
 
-EXECUTORS = ("events", "single")
+EXECUTORS = ("waitset", "events", "single")
 
 
 def make_executor(kind: str) -> Any:
     """``events``: rclpy's EventsExecutor (C++, a fraction of the per-callback cost;
-    experimental in Jazzy); ``single``: the classic SingleThreadedExecutor."""
+    experimental in Jazzy; its handler queue is unbounded under overload); ``single``:
+    the classic SingleThreadedExecutor. ``waitset`` (the node's default) is not an
+    executor: see :class:`~wr_force_monitor.ros.spinner.InputSpinner`."""
     if kind == "events":
         from rclpy.experimental.events_executor import EventsExecutor
 
@@ -565,29 +609,39 @@ def run(
     args: Sequence[str] | None = None,
     *,
     overrides: Mapping[str, Any] | None = None,
-    executor: str = "events",
+    executor: str = "waitset",
 ) -> int:
     """Init, spin until SIGINT/SIGTERM, shut down. 0 on a clean stop, 1 on bad parameters."""
     rclpy.init(args=list(args) if args is not None else None)
     node: MonitorNode | None = None
+    spinner: InputSpinner | None = None
     try:
+        if executor not in EXECUTORS:
+            raise ConfigError(f"executor {executor!r} must be one of {', '.join(EXECUTORS)}")
         params = [
             Parameter(k, value=v)  # type: ignore[no-untyped-call]
             for k, v in (overrides or {}).items()
         ]
-        node = MonitorNode(parameter_overrides=params or None)
-        ex = make_executor(executor)
-        ex.add_node(node)
+        node = MonitorNode(parameter_overrides=params or None, input_loop=executor == "waitset")
+        if executor == "waitset":
+            spinner = node.input_spinner()
+        else:
+            ex = make_executor(executor)
+            ex.add_node(node)
         # Everything built so far lives as long as the node: out of the garbage
         # collector's sight, so that its collections stay short while spinning.
         gc.collect()
         gc.freeze()
-        # Spin in slices of 0.2 s (a future that never completes): back here soon after
-        # SIGINT/SIGTERM's shutdown. Not spin_once: the EventsExecutor returns from it after
-        # every callback, and the Python loop and ok() per message cost about a tenth of
-        # the node's CPU.
-        while ok():
-            ex.spin_until_future_complete(Future(), timeout_sec=0.2)  # type: ignore[no-untyped-call]
+        if spinner is not None:
+            while ok():
+                spinner.spin_once(0.2)
+        else:
+            # Spin in slices of 0.2 s (a future that never completes): back here soon after
+            # SIGINT/SIGTERM's shutdown. Not spin_once: the EventsExecutor returns from it
+            # after every callback, and the Python loop and ok() per message cost about a
+            # tenth of the node's CPU.
+            while ok():
+                ex.spin_until_future_complete(Future(), timeout_sec=0.2)  # type: ignore[no-untyped-call]
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RCLError:
@@ -600,6 +654,8 @@ def run(
         logger.error(f"refusing to start: {exc}")
         return 1
     finally:
+        if spinner is not None:
+            spinner.shutdown()
         if node is not None:
             node.destroy_node()
         try_shutdown()

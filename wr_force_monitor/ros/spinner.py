@@ -1,0 +1,197 @@
+"""The node's own loop over its input subscriptions (``--executor waitset``, the default).
+
+rclpy's EventsExecutor posts one handler per arriving message to a queue in
+C++ that has no bound: when the process cannot keep up (10 x the nominal rate,
+or a machine starved of CPU) the handlers pile up there, and the node's memory
+grows without end, outside its control (292 -> 418 MB in two minutes at 10 x,
+docs/ros-node.md). The classic SingleThreadedExecutor waits on the bounded DDS
+queues instead, but rebuilds its wait set and takes one message per wait, in
+Python: on this machine it cost 2.4 x the EventsExecutor's CPU on the floor node.
+
+:class:`InputSpinner` does what the node needs and nothing else, in the calling
+thread: one wait set over the input subscriptions, kept across waits; after
+each wait every message of every ready subscription is taken and handed to its
+callback (a burst of 22 topics costs one wait, not 22). Nothing is queued in
+the process: the only queues are the subscriptions' own DDS histories (keep
+last, ``INPUT_QOS_PROFILE`` depth), so memory is bounded whatever the input
+rate, and when the node falls behind DDS overwrites the oldest message of a
+topic. Those are counted from the gaps in the publishers' sequence numbers
+(``on_dropped``; a topic with one publisher, as a sensor gateway is, gives
+exact counts). A periodic callback (the node's staleness check) runs from the
+same loop at its period.
+
+Everything else of the node (parameter services, the ``/clock`` subscription
+under ``use_sim_time``, its publishers' QoS events) is served by a
+SingleThreadedExecutor in a background thread, which sleeps in its wait set
+between the rare events. The input subscriptions belong to a callback
+group that executor never executes (:func:`input_callback_group`); the loop
+and the executor thread share the caller's ``lock`` around everything that
+touches the node's state.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable, Sequence
+from contextlib import ExitStack
+from typing import Any
+
+from rclpy.callback_groups import CallbackGroup
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
+from rclpy.node import Node
+from rclpy.subscription import Subscription
+
+#: A jump in a publisher's sequence numbers larger than this is a new publisher or a
+#: restarted one (sequence numbers start again), not messages dropped.
+MAX_SEQUENCE_GAP = 1_000_000
+
+
+class _LoopOnly(CallbackGroup):
+    """A callback group no executor runs: its subscriptions are taken by :class:`InputSpinner`."""
+
+    def can_execute(self, entity: Any) -> bool:
+        return False
+
+    def beginning_execution(self, entity: Any) -> bool:
+        return False
+
+    def ending_execution(self, entity: Any) -> None:
+        return None
+
+
+def input_callback_group() -> CallbackGroup:
+    """The callback group for the subscriptions an :class:`InputSpinner` takes."""
+    return _LoopOnly()
+
+
+class SequenceGaps:
+    """Messages a subscription never took, from the publisher's sequence numbers."""
+
+    __slots__ = ("last",)
+
+    def __init__(self) -> None:
+        self.last = 0
+
+    def missed(self, sequence: int | None) -> int:
+        """How many messages were published between the last one taken and this one."""
+        if not sequence:  # the middleware gives none
+            return 0
+        last, self.last = self.last, sequence
+        gap = sequence - last - 1
+        if last == 0 or gap <= 0 or gap > MAX_SEQUENCE_GAP:
+            return 0  # the first, or another / a restarted publisher
+        return gap
+
+
+class InputSpinner:
+    """Take the input subscriptions' messages in the calling thread (module docstring).
+
+    ``subscriptions`` are raw subscriptions of ``node`` created with
+    :func:`input_callback_group`; ``on_dropped(topic, n)`` hears of messages the
+    subscription never took; ``periodic`` is (period [s], callback).
+    """
+
+    def __init__(
+        self,
+        node: Node,
+        subscriptions: Sequence[Subscription],
+        *,
+        lock: Any,
+        on_dropped: Callable[[str, int], None],
+        periodic: tuple[float, Callable[[], None]] | None = None,
+    ) -> None:
+        self._node = node
+        self._lock = lock
+        self._on_dropped = on_dropped
+        self._subs = list(subscriptions)
+        for sub in self._subs:
+            if not isinstance(sub.callback_group, _LoopOnly):
+                raise ValueError(f"{sub.topic_name}: not in the input loop's callback group")
+            if not sub.raw:
+                raise ValueError(f"{sub.topic_name}: the input loop takes raw subscriptions only")
+            # Its QoS event handlers stay in the loop's group, unserved: a best-effort,
+            # volatile reader is compatible with every writer, and the sequence gaps count
+            # what was lost (served by the executor thread they woke it in a busy loop,
+            # 20 % of a core at the nominal rate).
+        self._by_pointer = {
+            sub.handle.pointer: (sub.handle, sub.msg_type, sub.callback, sub.topic_name)
+            for sub in self._subs
+        }
+        self._gaps = {sub.topic_name: SequenceGaps() for sub in self._subs}
+        self._periodic: Callable[[], None] | None = None
+        self._period_s = 0.0
+        if periodic is not None:
+            self._period_s, self._periodic = periodic
+        self._next_periodic = time.monotonic() + self._period_s
+        context = node.context
+        self._context = context
+        self._wait_set = _rclpy.WaitSet(len(self._subs), 0, 0, 0, 0, 0, context.handle)
+        # The handles stay in use (not destroyed under the loop) until shutdown(): entered
+        # once, not around every wait (22 context managers per wake cost more than the wait).
+        self._handles = [sub.handle for sub in self._subs]
+        self._in_use = ExitStack()
+        for handle in self._handles:
+            self._in_use.enter_context(handle)
+        if context.handle is not None:
+            self._in_use.enter_context(context.handle)
+        self._stopping = False
+        self._executor = SingleThreadedExecutor(context=context)
+        self._executor.add_node(node)
+        self._thread = threading.Thread(target=self._serve_the_rest, name="ros-services")
+        self._thread.daemon = True
+        self._thread.start()
+
+    def _serve_the_rest(self) -> None:
+        ex = self._executor
+        try:
+            while self._context.ok() and not self._stopping:
+                ex.spin_once(timeout_sec=0.2)
+        except ExternalShutdownException:
+            pass
+        except Exception:
+            if self._context.ok():
+                raise
+
+    def spin_once(self, timeout_sec: float) -> None:
+        """Wait up to ``timeout_sec`` (less when the periodic callback is due), take all."""
+        now = time.monotonic()
+        if self._periodic is not None:
+            timeout_sec = max(0.0, min(timeout_sec, self._next_periodic - now))
+        ws = self._wait_set
+        ws.clear_entities()
+        for handle in self._handles:
+            ws.add_subscription(handle)
+        ws.wait(round(timeout_sec * 1e9))
+        ready = ws.get_ready_entities("subscription")
+        if ready:
+            with self._lock:
+                for pointer in ready:
+                    self._take_all(*self._by_pointer[pointer])
+        if self._periodic is not None and time.monotonic() >= self._next_periodic:
+            self._next_periodic = max(self._next_periodic + self._period_s, time.monotonic())
+            with self._lock:
+                self._periodic()
+
+    def _take_all(
+        self, handle: Any, msg_type: Any, callback: Callable[[bytes], None], topic: str
+    ) -> None:
+        gaps = self._gaps[topic]
+        dropped = 0
+        while True:
+            taken = handle.take_message(msg_type, True)
+            if taken is None:
+                break
+            data, info = taken
+            dropped += gaps.missed(info.get("publication_sequence_number"))
+            callback(data)
+        if dropped:
+            self._on_dropped(topic, dropped)
+
+    def shutdown(self) -> None:
+        """Stop the executor thread (the context is shut down or about to be)."""
+        self._stopping = True
+        self._executor.shutdown(timeout_sec=1.0)
+        self._thread.join(timeout=5.0)
+        self._in_use.close()

@@ -36,6 +36,24 @@ def test_sequence_gaps_ignore_a_restarted_publisher_and_missing_numbers() -> Non
     assert [gaps.missed(s) for s in (5, 6, 9, 1, 2, None, 0, 4)] == [0, 0, 2, 0, 0, 0, 0, 1]
 
 
+@given(st.lists(st.tuples(st.booleans(), st.booleans()), min_size=1, max_size=300))
+def test_sequence_gaps_follow_two_interleaved_publishers(taken: list[tuple[bool, bool]]) -> None:
+    """A second publisher far behind the first (another gateway started on the topic
+    later): each counter's gaps, not the jumps between the two."""
+    taken = [(True, taken[0][1]), *taken[1:]]  # the first publisher is seen first
+    gaps = SequenceGaps()
+    missed = 0
+    a = [k + 10_000 for k, (t, _) in enumerate(taken) if t]
+    b = [k + 1 for k, (_, t) in enumerate(taken) if t]
+    for k, (ta, tb) in enumerate(taken):
+        if ta:
+            missed += gaps.missed(k + 10_000)
+        if tb:
+            missed += gaps.missed(k + 1)
+    want = sum(s[-1] - s[0] + 1 - len(s) for s in (a, b) if s)
+    assert missed == want
+
+
 class Loop:
     """Spins an InputSpinner in a thread until stopped."""
 

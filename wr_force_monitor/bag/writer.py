@@ -356,15 +356,17 @@ class BagWriter:
             dtype=np.uint16,
         )
         channel_ids = ids[index]
-        sequences = np.empty(n, dtype=np.uint32)
-        used = np.unique(index)
-        for k in used.tolist():
-            cid = int(ids[k])
-            mask = index == k
-            count = int(mask.sum())
-            first = self._sequence.get(cid, 0)
-            sequences[mask] = np.arange(first + 1, first + count + 1, dtype=np.uint32)
-            self._sequence[cid] = first + count
+        # sequence numbers per channel, counting on from the last one written: the rank of
+        # each message among its topic's in this batch (a stable sort, no loop per topic)
+        counts = np.bincount(index, minlength=len(topics))
+        firsts = np.array([self._sequence.get(int(cid), 0) for cid in ids], dtype=np.int64)
+        order = np.argsort(index, kind="stable")
+        group_start = np.cumsum(counts) - counts
+        rank = np.empty(n, dtype=np.int64)
+        rank[order] = np.arange(n) - group_start[index[order]]
+        sequences = (firsts[index] + rank + 1).astype(np.uint32)
+        for k in np.flatnonzero(counts).tolist():
+            self._sequence[int(ids[k])] = int(firsts[k] + counts[k])
         log_u = log.astype(np.uint64)
         pub_u = pub.astype(np.uint64)
         self._guard(lambda: self._writer.add_messages(channel_ids, sequences, log_u, pub_u, datas))

@@ -16,8 +16,8 @@ the process: the only queues are the subscriptions' own DDS histories (keep
 last, ``INPUT_QOS_PROFILE`` depth), so memory is bounded whatever the input
 rate, and when the node falls behind DDS overwrites the oldest message of a
 topic. Those are counted from the gaps in the publishers' sequence numbers
-(``on_dropped``; a topic with one publisher, as a sensor gateway is, gives
-exact counts). A periodic callback (the node's staleness check) runs from the
+(``on_dropped``; exact for a topic with one publisher, as a sensor gateway
+is; :class:`SequenceGaps` for several). A periodic callback (the node's staleness check) runs from the
 same loop at its period.
 
 Everything else of the node (parameter services, the ``/clock`` subscription
@@ -43,9 +43,11 @@ from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rclpy.subscription import Subscription
 
-#: A jump in a publisher's sequence numbers larger than this is a new publisher or a
-#: restarted one (sequence numbers start again), not messages dropped.
+#: A jump in a publisher's sequence numbers larger than this is not counted as messages
+#: dropped (another publisher's counter, far ahead).
 MAX_SEQUENCE_GAP = 1_000_000
+#: Publishers of one topic whose sequence numbers are followed apart.
+MAX_PUBLISHERS = 4
 
 
 class _LoopOnly(CallbackGroup):
@@ -67,22 +69,39 @@ def input_callback_group() -> CallbackGroup:
 
 
 class SequenceGaps:
-    """Messages a subscription never took, from the publisher's sequence numbers."""
+    """Messages a subscription never took, from the publishers' sequence numbers.
 
-    __slots__ = ("last",)
+    The middleware gives each message its publisher's sequence number but not the
+    publisher, so a topic with several publishers (a second gateway, a test tool)
+    interleaves their counters. Up to ``MAX_PUBLISHERS`` counters are followed: a
+    number continues the counter with the largest last number below it; one below
+    every counter starts a new one (a new or restarted publisher), the least recently
+    used is forgotten. Exact for one publisher, and for several whose numbers do not
+    cross once seen; a publisher first seen with numbers above another's counter
+    counts one false gap (a long-running second publisher joining the topic).
+    """
+
+    __slots__ = ("lasts",)
 
     def __init__(self) -> None:
-        self.last = 0
+        self.lasts: list[int] = []  # the counters' last numbers, least recently used first
 
     def missed(self, sequence: int | None) -> int:
         """How many messages were published between the last one taken and this one."""
         if not sequence:  # the middleware gives none
             return 0
-        last, self.last = self.last, sequence
+        lasts = self.lasts
+        below = [n for n in lasts if n < sequence]
+        if not below:
+            if len(lasts) >= MAX_PUBLISHERS:
+                lasts.pop(0)
+            lasts.append(sequence)
+            return 0
+        last = max(below)
+        lasts.remove(last)
+        lasts.append(sequence)
         gap = sequence - last - 1
-        if last == 0 or gap <= 0 or gap > MAX_SEQUENCE_GAP:
-            return 0  # the first, or another / a restarted publisher
-        return gap
+        return gap if gap <= MAX_SEQUENCE_GAP else 0
 
 
 class InputSpinner:

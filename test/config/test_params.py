@@ -173,3 +173,11 @@ def test_node_timing_keys_are_part_of_the_schema(tmp_path: Path) -> None:
     _params(doc)["check_period_s"] = 0
     with pytest.raises(ConfigError, match=r"check_period_s = 0 must be > 0\.0"):
         load_params(_write(tmp_path, doc))
+
+
+def test_flange_climb_friction_is_its_own_checked_parameter(tmp_path: Path) -> None:
+    doc = _doc()
+    assert load_params(VEHICLE).estimator.safety.flange_climb_friction == 0.5
+    _params(doc)["safety"]["flange_climb_friction"] = 1.2
+    with pytest.raises(ConfigError, match=r"safety\.flange_climb_friction = 1\.2 must be <= 1\.0"):
+        load_params(_write(tmp_path, doc))

@@ -180,3 +180,24 @@ def test_criteria_are_named_columns() -> None:
     assert [c.label for c in Criterion] == list(CRITERIA)
     assert [int(c) for c in Criterion] == list(range(len(CRITERIA)))
     assert Criterion.WHEEL_LIFT.label == "wheel_lift" and Criterion(2).label == "flange_climb_left"
+
+
+def test_online_nadal_limit_at_the_conservative_flange_friction() -> None:
+    """limits_for takes Nadal at safety.flange_climb_friction, not the vehicle's nominal mu."""
+    from dataclasses import replace
+
+    from wr_force_monitor.core.estimator import limits_for
+
+    from .helpers import ita_params
+
+    p = ita_params()
+    assert p.vehicle.friction_coefficient == 0.32
+    # tan 70 deg = 2.747477: (2.747477 - 0.5) / (1 + 0.5 * 2.747477) = 0.946809
+    lim = limits_for(p.vehicle, "ws1", p.estimator.safety)
+    assert p.estimator.safety.flange_climb_friction == 0.5
+    assert lim.nadal == pytest.approx(0.946809, abs=1e-6)
+    # dry rail at 0.45: 2.297477 / 2.236365 = 1.027327; nominal 0.32 gives 1.291766
+    dry = limits_for(p.vehicle, "ws1", replace(p.estimator.safety, flange_climb_friction=0.45))
+    assert dry.nadal == pytest.approx(1.027327, abs=1e-6)
+    nominal = limits_for(p.vehicle, "ws1", replace(p.estimator.safety, flange_climb_friction=0.32))
+    assert nominal.nadal == pytest.approx(1.291766, abs=1e-6)

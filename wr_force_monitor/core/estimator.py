@@ -587,13 +587,15 @@ def estimate_wheelset(
 
 
 def limits_for(vehicle: VehicleParams, wheelset_id: str, safety: SafetyParams) -> WheelsetLimits:
-    """The safety limits of one wheelset: its static loads, the flange angle, friction."""
+    """The safety limits of one wheelset: its static loads, the flange angle and the
+    conservative flange-climb friction ``safety.flange_climb_friction`` (not the vehicle's
+    nominal friction: Nadal's limit falls as friction rises)."""
     ws = vehicle.wheelset(wheelset_id)
     return wheelset_limits(
         ws.static_wheel_load_left_n,
         ws.static_wheel_load_right_n,
         math.radians(vehicle.flange_angle_deg),
-        vehicle.friction_coefficient,
+        safety.flange_climb_friction,
         safety,
     )
 

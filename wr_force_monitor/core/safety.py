@@ -70,6 +70,16 @@ class Criterion(IntEnum):
 CRITERIA: tuple[str, ...] = tuple(c.label for c in Criterion)
 
 
+#: Default friction of the online flange-climb (Nadal) limit. Nadal's limit falls as the
+#: flange friction rises, so the limit must be taken at the highest friction the flange
+#: may meet, not at the nominal dynamic value: dry, clean rail reaches mu 0.4-0.5 (the
+#: reference model's dry derailment scenarios run at 0.5, and 0.5 is the top of the
+#: 0.15-0.5 range the evaluation campaign covers). At 70 deg: mu 0.32 gives 1.29,
+#: 0.45 gives 1.03, 0.5 gives 0.95 (the nominal 0.32 would be ~36 % too generous on
+#: rail at 0.5).
+FLANGE_CLIMB_FRICTION = 0.5
+
+
 @dataclass(frozen=True)
 class SafetyParams:
     window_length_m: float = 2.0
@@ -78,6 +88,9 @@ class SafetyParams:
     yq_radius_boundary_m: float = 250.0
     use_nadal_for_flange_climb: bool = True
     flange_climb_duration_s: float = 0.05
+    #: Friction of Nadal's flange-climb limit: a conservative (high) value, not the
+    #: vehicle's nominal friction (see FLANGE_CLIMB_FRICTION).
+    flange_climb_friction: float = FLANGE_CLIMB_FRICTION
     prudhomme_alpha: float = 1.0
     unloading_limit: float = 0.6
     warn_fraction: float = 0.8

@@ -119,7 +119,7 @@ def plot_yq(ev: RunEvaluation, params: MonitorParams) -> Figure:
     comps = list(ev.wheelsets.values())
     sp = params.estimator.safety
     veh = params.vehicle
-    nadal = nadal_limit(math.radians(veh.flange_angle_deg), veh.friction_coefficient)
+    nadal = nadal_limit(math.radians(veh.flange_angle_deg), sp.flange_climb_friction)
     fig = _new_figure(len(comps), row_height=2.2)
     axes = fig.subplots(len(comps), 2, sharex=True, squeeze=False)
     for row, c in enumerate(comps):

@@ -25,6 +25,12 @@ import numpy.typing as npt
 
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.core.estimator import SampleEstimate, WheelsetEstimate
+from wr_force_monitor.core.offsets import (
+    OFFSET_CHANNELS,
+    OFFSET_UNITS,
+    ZeroingParams,
+    beyond_limits,
+)
 from wr_force_monitor.core.safety import (
     ERROR,
     OK,
@@ -132,6 +138,26 @@ SAFETY_TABLE: tuple[SafetyField, ...] = (
         "-e.Y_R_unc / q_r_unc if q_r_unc > 0.0 else nan",
         lambda b: _yq_unc(-b.e.Y_R_unc, b.e.Q_R_unc),
     ),
+    # the sensor offsets subtracted (core.offsets; 0 before the zeroing has enough samples)
+    SafetyField("offset_dy_L_m", "e.offsets[0]", lambda b: b.e.offsets[:, 0]),
+    SafetyField("offset_dy_R_m", "e.offsets[1]", lambda b: b.e.offsets[:, 1]),
+    SafetyField("offset_f_y_m_s2", "e.offsets[2]", lambda b: b.e.offsets[:, 2]),
+    SafetyField("offset_f_z_m_s2", "e.offsets[3]", lambda b: b.e.offsets[:, 3]),
+    # standard uncertainties (k = 1) of the corrected values above (core.uncertainty)
+    SafetyField("u_Q_L", "e.u_Q_L", lambda b: b.e.u_Q_L),
+    SafetyField("u_Q_R", "e.u_Q_R", lambda b: b.e.u_Q_R),
+    SafetyField("u_Y_L", "e.u_Y_L", lambda b: b.e.u_Y_L),
+    SafetyField("u_Y_R", "e.u_Y_R", lambda b: b.e.u_Y_R),
+    SafetyField("u_H", "e.u_H", lambda b: b.e.u_H),
+    SafetyField("u_yq_L", "e.u_yq_L", lambda b: b.e.u_yq_L),
+    SafetyField("u_yq_R", "e.u_yq_R", lambda b: b.e.u_yq_R),
+)
+#: The safety-vector fields of the offsets, in the order of core.offsets.OFFSET_CHANNELS.
+OFFSET_FIELDS: tuple[str, ...] = (
+    "offset_dy_L_m",
+    "offset_dy_R_m",
+    "offset_f_y_m_s2",
+    "offset_f_z_m_s2",
 )
 SAFETY_FIELDS: tuple[str, ...] = tuple(f.name for f in SAFETY_TABLE)
 FIELD_INDEX = {name: i for i, name in enumerate(SAFETY_FIELDS)}
@@ -334,6 +360,43 @@ def stale_fields(
 
 def status_name(wheelset_id: str) -> str:
     return f"wr_force_monitor: {wheelset_id}"
+
+
+def offset_status_name(wheelset_id: str) -> str:
+    return f"wr_force_monitor: {wheelset_id} sensor offsets"
+
+
+def _offset_text(channel: int, value: float) -> str:
+    """``dy_L 0.80 mm`` / ``f_y 0.050 m/s^2``: deflections in mm, accelerations in m/s^2."""
+    if OFFSET_UNITS[channel] == "m":
+        return f"{OFFSET_CHANNELS[channel]} {_f(value * 1000.0)} mm"
+    return f"{OFFSET_CHANNELS[channel]} {_f(value, 3)} {OFFSET_UNITS[channel]}"
+
+
+def offset_fields(estimate: tuple[float, ...], zeroing: ZeroingParams) -> StatusFields:
+    """The /diagnostics status of a wheelset's sensor-offset estimates (core.offsets).
+
+    WARN when an estimate is beyond its limit (``zeroing.max_*``): a sensor or mounting
+    fault, not a zero drift; the estimator then holds the applied offset at the limit.
+    OK otherwise, also before the zeroing has had enough tangent track (NaN estimates).
+    """
+    est = tuple(float(e) for e in estimate)
+    keys = [(k, f"{v:.6g}") for k, v in zip(OFFSET_FIELDS, est, strict=True)]
+    if not zeroing.enabled:
+        return OK, "sensor-offset zeroing off", keys
+    beyond = beyond_limits(est, zeroing)
+    if any(beyond):
+        limits = zeroing.limits()
+        bad = [
+            f"{_offset_text(i, est[i])} beyond +-{_offset_text(i, limits[i]).split(' ', 1)[1]}"
+            for i in range(len(OFFSET_CHANNELS))
+            if beyond[i]
+        ]
+        return WARN, f"sensor offset beyond its limit (held there): {'; '.join(bad)}", keys
+    if not any(math.isfinite(e) for e in est):
+        return OK, "sensor offsets not yet zeroed (no tangent track at speed yet)", keys
+    shown = ", ".join(_offset_text(i, est[i]) for i in range(len(OFFSET_CHANNELS)))
+    return OK, f"sensor offsets within limits: {shown}", keys
 
 
 def status_record(

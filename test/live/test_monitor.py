@@ -5,6 +5,7 @@ from __future__ import annotations
 import copy
 import math
 import re
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -14,7 +15,7 @@ import pytest
 from test.live.synthetic import Episode, sensor_messages, write_bag
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.config.ros_params import updated_safety
-from wr_force_monitor.core.safety import ERROR, OK, STALE
+from wr_force_monitor.core.safety import ERROR, OK, STALE, WARN
 from wr_force_monitor.errors import ConfigError
 from wr_force_monitor.live.monitor import MonitorCore, SampleResult
 from wr_force_monitor.offline.run import estimate_file
@@ -264,3 +265,32 @@ def test_serialized_inputs_give_the_same_results(params: MonitorParams) -> None:
         from_raw += got
     assert from_raw == from_msgs
     assert core.checks["/speed"].bad["negative_speed"] == 1
+
+
+def test_a_sensor_offset_beyond_its_limit_is_reported(params: MonitorParams) -> None:
+    """ws2's lateral deflection sensors read 0.8 mm high: WARN on its offset status, the
+    applied offset held at 0.5 mm; the other wheelsets' offsets are within limits."""
+    z = params.estimator.zeroing
+    params = replace(
+        params, estimator=replace(params.estimator, zeroing=replace(z, min_time_s=1.0))
+    )
+    messages = sensor_messages(params, 240)  # 2.4 s at 8 m/s: tangent track (19 m)
+    for _, topic, msg in messages:
+        if topic == "/ws2/primary/deflection":
+            msg.position = [*msg.position[:2], msg.position[2] + 8e-4, msg.position[3] + 8e-4]
+    core, out = run_live(params, messages)
+    statuses = dict(core.offset_statuses())
+    level, text, keys = statuses["ws2"]
+    assert level == WARN
+    assert text == (
+        "sensor offset beyond its limit (held there): "
+        "dy_L 0.80 mm beyond +-0.50 mm; dy_R 0.80 mm beyond +-0.50 mm"
+    )
+    assert float(dict(keys)["offset_dy_L_m"]) == pytest.approx(8e-4, abs=2e-5)
+    assert statuses["ws1"][0] == OK and "within limits" in statuses["ws1"][1]
+    _, vec = by_wheelset(out, "ws2")
+    assert vec[-1, FIELD_INDEX["offset_dy_R_m"]] == 5e-4  # applied: held at the limit
+    assert vec[0, FIELD_INDEX["offset_dy_R_m"]] == 0.0  # before min_time_s
+    # H: 2 Kpy (0.8 - 0.5 held) mm = 3 kN of the 8 kN offset remains, the rest is zeroed
+    h = vec[-100:, FIELD_INDEX["H"]]  # after 1 s of zeroing
+    assert np.mean(h) == pytest.approx(2 * 5e6 * 3e-4, rel=0.05)

@@ -35,9 +35,16 @@ from wr_force_monitor.core.distribution import (
     PaperDistribution,
 )
 from wr_force_monitor.core.estimator import ConditioningParams, EstimatorParams
+from wr_force_monitor.core.offsets import ZeroingParams
 from wr_force_monitor.core.safety import STANDARD_LIMITS, SafetyParams
 from wr_force_monitor.core.surrogate import BASIS_TERMS, LinearModel
 from wr_force_monitor.core.track_estimation import OnboardTrackParams
+from wr_force_monitor.core.uncertainty import (
+    CONDITION_CLASSES,
+    QUANTITIES,
+    ModelUncertainty,
+    UncertaintyParams,
+)
 from wr_force_monitor.core.vehicle import (
     BogieGeometry,
     PrimarySuspension,
@@ -366,6 +373,9 @@ def read_safety(sec: Section) -> SafetyParams:
             "hysteresis_fraction", d.hysteresis_fraction, ge=0.0, lt=0.5
         ),
         min_speed_m_s=sec.number("min_speed_m_s", d.min_speed_m_s, ge=0.0),
+        alarm_coverage_factor=sec.number(
+            "alarm_coverage_factor", d.alarm_coverage_factor, ge=0.0, le=5.0
+        ),
         override_standard_limits=sec.boolean(
             "override_standard_limits", d.override_standard_limits
         ),
@@ -392,6 +402,52 @@ def read_safety(sec: Section) -> SafetyParams:
             f"= {sp.hysteresis_fraction} must be < warn_fraction ({sp.warn_fraction})",
         )
     return sp
+
+
+def _zeroing(sec: Section) -> ZeroingParams:
+    d = ZeroingParams()
+    zp = ZeroingParams(
+        enabled=sec.boolean("enabled", d.enabled),
+        max_curvature_1_per_m=sec.number(
+            "max_curvature_1_per_m", d.max_curvature_1_per_m, gt=0.0, le=1.0e-2
+        ),
+        min_speed_m_s=sec.number("min_speed_m_s", d.min_speed_m_s, ge=0.0),
+        window_s=sec.number("window_s", d.window_s, gt=0.0, le=86400.0),
+        min_time_s=sec.number("min_time_s", d.min_time_s, ge=0.0, le=86400.0),
+        max_deflection_offset_m=sec.number(
+            "max_deflection_offset_m", d.max_deflection_offset_m, ge=0.0, le=0.1
+        ),
+        max_acceleration_offset_m_s2=sec.number(
+            "max_acceleration_offset_m_s2", d.max_acceleration_offset_m_s2, ge=0.0, le=10.0
+        ),
+    )
+    sec.finish()
+    return zp
+
+
+def _model_uncertainty(sec: Section, base: ModelUncertainty) -> ModelUncertainty:
+    values = {}
+    for cls in CONDITION_CLASSES:
+        fallback = getattr(base, cls)
+        c = sec.section(cls, optional=True)
+        values[cls] = tuple(
+            c.number(q, fallback[i], ge=0.0, le=1.0e6) for i, q in enumerate(QUANTITIES)
+        )
+        c.finish()
+    return ModelUncertainty(**values)  # type: ignore[arg-type]
+
+
+def _uncertainty(sec: Section, wheelset_ids: list[str]) -> UncertaintyParams:
+    d = UncertaintyParams()
+    noise = sec.number("accelerometer_noise_m_s2", d.accelerometer_noise_m_s2, ge=0.0, le=100.0)
+    default = _model_uncertainty(sec, d.default)
+    per = _per_wheelset(sec, wheelset_ids, lambda ws: _model_uncertainty(ws, default))
+    sec.finish()
+    return UncertaintyParams(accelerometer_noise_m_s2=noise, default=default, per_wheelset=per)
+
+
+def _uncertainty_dict(mu: ModelUncertainty) -> dict[str, Any]:
+    return {cls: dict(zip(QUANTITIES, getattr(mu, cls), strict=True)) for cls in CONDITION_CLASSES}
 
 
 def _shown(standard: float, key: str) -> str:
@@ -479,6 +535,8 @@ def params_from_mapping(
     corrections = _corrections(root.section("corrections"), ids)
     distribution = _distribution(root.section("distribution"), ids)
     safety = read_safety(root.section("safety", optional=True))
+    zeroing = _zeroing(root.section("zeroing", optional=True))
+    uncertainty = _uncertainty(root.section("uncertainty", optional=True), ids)
     recorder = _recorder(root.section("recorder", optional=True))
     plausibility = _plausibility(root.section("plausibility", optional=True))
     provenance = read_provenance(root.section("provenance", optional=True))
@@ -497,6 +555,8 @@ def params_from_mapping(
         distribution=distribution,
         safety=safety,
         conditioning=ConditioningParams(nominal_rate_hz=inputs.nominal_rate_hz),
+        zeroing=zeroing,
+        uncertainty=uncertainty,
     )
     return MonitorParams(
         source=source,
@@ -614,6 +674,13 @@ def params_to_mapping(p: MonitorParams, original: dict[str, Any] | None = None) 
             k: _distribution_dict(ds) for k, ds in e.distribution.per_wheelset.items()
         }
     s = e.safety
+    u = e.uncertainty
+    uncertainty: dict[str, Any] = {
+        "accelerometer_noise_m_s2": u.accelerometer_noise_m_s2,
+        **_uncertainty_dict(u.default),
+    }
+    if u.per_wheelset:
+        uncertainty["per_wheelset"] = {k: _uncertainty_dict(m) for k, m in u.per_wheelset.items()}
     out: dict[str, Any] = {
         "alarm_period_s": p.node.alarm_period_s,
         "check_period_s": p.node.check_period_s,
@@ -627,6 +694,8 @@ def params_to_mapping(p: MonitorParams, original: dict[str, Any] | None = None) 
         "corrections": corrections,
         "distribution": distribution,
         "safety": {k: getattr(s, k) for k in SafetyParams.__dataclass_fields__},
+        "zeroing": {k: getattr(e.zeroing, k) for k in ZeroingParams.__dataclass_fields__},
+        "uncertainty": uncertainty,
         "recorder": {
             **{k: getattr(p.recorder, k) for k in RecorderParams.__dataclass_fields__},
             "topics": list(p.recorder.topics),

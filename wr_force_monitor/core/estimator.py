@@ -30,6 +30,12 @@ from wr_force_monitor.core.distribution import (
     distribute_scalar,
     load_shares,
 )
+from wr_force_monitor.core.offsets import (
+    OffsetStream,
+    ZeroingParams,
+    estimate_offsets,
+    qualifies,
+)
 from wr_force_monitor.core.safety import (
     SafetyInputs,
     SafetyParams,
@@ -50,6 +56,16 @@ from wr_force_monitor.core.track import (
     is_canted,
     outer_is_right,
     speed_kmh,
+)
+from wr_force_monitor.core.uncertainty import (
+    Five,
+    UncertaintyParams,
+    combined,
+    rate_impulse_response,
+    sensor_noise,
+    y_sensitivity,
+    yq_uncertainty,
+    yq_uncertainty_scalar,
 )
 from wr_force_monitor.core.vehicle import VehicleParams, WheelsetParams
 
@@ -73,6 +89,8 @@ class EstimatorParams:
     distribution: DistributionParams
     safety: SafetyParams
     conditioning: ConditioningParams = field(default_factory=ConditioningParams)
+    zeroing: ZeroingParams = field(default_factory=ZeroingParams)
+    uncertainty: UncertaintyParams = field(default_factory=UncertaintyParams)
 
 
 @dataclass(frozen=True)
@@ -151,6 +169,15 @@ class WheelsetEstimate:
     radius_m: FloatArray
     deficiency_mm: FloatArray
     distance_m: FloatArray
+    offsets: FloatArray  # (n, 4) sensor offsets subtracted, core.offsets.OFFSET_CHANNELS
+    # standard uncertainties (core.uncertainty) [N], of Y/Q [-]; NaN where invalid
+    u_H: FloatArray
+    u_Q_L: FloatArray
+    u_Q_R: FloatArray
+    u_Y_L: FloatArray
+    u_Y_R: FloatArray
+    u_yq_L: FloatArray
+    u_yq_R: FloatArray
     safety: SafetyResult
 
     @property
@@ -546,13 +573,20 @@ def estimate_wheelset(
     c = params.conditioning
     filt = rate_filter(1.0 / c.nominal_rate_hz, c.deflection_noise_m, c.deflection_accel_m_s2)
     rates = _rates(filt, signals, good)
+    zero = estimate_offsets(
+        np.stack([dyl, dyr, f_y, f_z], axis=1),
+        qualifies(good, kappa, v, params.zeroing),
+        params.zeroing,
+        c.nominal_rate_hz,
+    )
+    off = zero.applied
     safe = np.where(good, 1.0, np.nan)
     out = _core(
         params,
         ws,
-        f_y * safe,
-        f_z * safe,
-        (dzl * safe, dzr * safe, dyl * safe, dyr * safe),
+        (f_y - off[:, 2]) * safe,
+        (f_z - off[:, 3]) * safe,
+        (dzl * safe, dzr * safe, (dyl - off[:, 0]) * safe, (dyr - off[:, 1]) * safe),
         tuple(r * safe for r in rates),  # type: ignore[arg-type]
         v * safe,
         np.where(good, kappa, 0.0),
@@ -560,6 +594,16 @@ def estimate_wheelset(
     )
     if distance_m is None:
         distance_m = distance_travelled(t, np.where(good, v, 0.0))
+    wu = wheelset_uncertainty(params, ws.id)
+    unc = _uncertainties(wu, _creep_split(params), out, good)
+    H_a, Y_L_a, Y_R_a, Q_L_a, Q_R_a = out["H"], out["Y_L"], out["Y_R"], out["Q_L"], out["Q_R"]
+    k = params.safety.alarm_coverage_factor
+    if k != 0.0:  # the bounds the alarms judge (SafetyParams.alarm_coverage_factor)
+        H_a = H_a + np.copysign(k * unc["u_H"], H_a)
+        Y_L_a = Y_L_a + k * unc["u_Y_L"]
+        Y_R_a = Y_R_a - k * unc["u_Y_R"]
+        Q_L_a = Q_L_a - k * unc["u_Q_L"]
+        Q_R_a = Q_R_a - k * unc["u_Q_R"]
     limits = _limits(params, ws)
     safety = assess(
         SafetyInputs(
@@ -567,11 +611,11 @@ def estimate_wheelset(
             _as_array(distance_m),
             np.where(good, v, 0.0),
             np.where(good, kappa, 0.0),
-            out["H"],
-            out["Y_L"],
-            out["Y_R"],
-            out["Q_L"],
-            out["Q_R"],
+            H_a,
+            Y_L_a,
+            Y_R_a,
+            Q_L_a,
+            Q_R_a,
             good,
         ),
         limits,
@@ -582,8 +626,91 @@ def estimate_wheelset(
         valid=good,
         safety=safety,
         distance_m=_as_array(distance_m),
+        offsets=zero.applied,
+        u_H=unc["u_H"],
+        u_Q_L=unc["u_Q_L"],
+        u_Q_R=unc["u_Q_R"],
+        u_Y_L=unc["u_Y_L"],
+        u_Y_R=unc["u_Y_R"],
+        u_yq_L=unc["u_yq_L"],
+        u_yq_R=unc["u_yq_R"],
         **{k: np.asarray(v_) for k, v_ in out.items()},  # type: ignore[arg-type]
     )
+
+
+class WheelsetUncertainty(NamedTuple):
+    """Per class (H, Q_out, Q_in, Y_out, Y_in) [N]: H and Q the model part combined with the
+    sensor noise, Y the model part alone; ``noise_y``: the noise of H, which reaches each
+    Y through the split's sensitivity (core.uncertainty.y_sensitivity)."""
+
+    tangent: Five
+    curve: Five
+    noise_y: float
+
+
+def _creep_split(params: EstimatorParams) -> bool:
+    return params.corrections.enabled and params.distribution.model == "creep"
+
+
+def wheelset_uncertainty(params: EstimatorParams, wheelset_id: str) -> WheelsetUncertainty:
+    """The standard-uncertainty constants of one wheelset (core.uncertainty): the model
+    part of ``params.uncertainty`` and the sensor noise propagated through its balance."""
+    veh, c = params.vehicle, params.conditioning
+    pr, ws = veh.primary, veh.wheelset(wheelset_id)
+    filt = rate_filter(1.0 / c.nominal_rate_hz, c.deflection_noise_m, c.deflection_accel_m_s2)
+    b, a = filt.scalar_coefficients(1)
+    noise = sensor_noise(
+        ky=pr.ky_n_per_m,
+        cy=pr.cy_n_s_per_m,
+        kz=pr.kz_n_per_m,
+        cz=pr.cz_n_s_per_m,
+        wheelset_mass_kg=ws.mass_kg,
+        wheel_radius_m=veh.wheel_radius_m,
+        contact_spacing_m=veh.contact_spacing_m,
+        spring_spacing_m=pr.spring_spacing_m,
+        deflection_noise_m=c.deflection_noise_m,
+        accelerometer_noise_m_s2=params.uncertainty.accelerometer_noise_m_s2,
+        rate_response=rate_impulse_response(b, a),
+    )
+    model = params.uncertainty.for_wheelset(wheelset_id)
+
+    def of(m: Five) -> Five:
+        c = combined(m, noise)
+        return (c[0], c[1], c[2], m[3], m[4])
+
+    return WheelsetUncertainty(of(model.tangent), of(model.curve), noise.Y)
+
+
+def _uncertainties(
+    wu: WheelsetUncertainty, creep: bool, out: dict[str, FloatArray], good: BoolArray
+) -> dict[str, FloatArray]:
+    """Per sample: the class's uncertainties on the left / right wheel, and of Y/Q."""
+    w = np.asarray(out["weight"])
+    curved = w > 0.0
+
+    def pick(i: int) -> FloatArray:
+        return np.where(good, np.where(curved, wu.curve[i], wu.tangent[i]), np.nan)
+
+    u_h, u_qo, u_qi, m_yo, m_yi = (pick(i) for i in range(5))
+    right = np.asarray(out["outer_is_right"], dtype=bool)
+    share_out, share_in = load_shares(
+        np.where(right, out["Q_R"], out["Q_L"]), np.where(right, out["Q_L"], out["Q_R"])
+    )
+    c_out, c_in = y_sensitivity(creep, w, share_out, share_in)
+    n_out, n_in = c_out * wu.noise_y, c_in * wu.noise_y
+    u_yo = np.sqrt(m_yo * m_yo + n_out * n_out)
+    u_yi = np.sqrt(m_yi * m_yi + n_in * n_in)
+    u_ql, u_qr = np.where(right, u_qi, u_qo), np.where(right, u_qo, u_qi)
+    u_yl, u_yr = np.where(right, u_yi, u_yo), np.where(right, u_yo, u_yi)
+    return {
+        "u_H": u_h,
+        "u_Q_L": u_ql,
+        "u_Q_R": u_qr,
+        "u_Y_L": u_yl,
+        "u_Y_R": u_yr,
+        "u_yq_L": yq_uncertainty(out["Y_L"], out["Q_L"], u_yl, u_ql),
+        "u_yq_R": yq_uncertainty(-out["Y_R"], out["Q_R"], u_yr, u_qr),
+    }
 
 
 def limits_for(vehicle: VehicleParams, wheelset_id: str, safety: SafetyParams) -> WheelsetLimits:
@@ -629,6 +756,14 @@ class SampleEstimate(NamedTuple):
     radius_m: float
     deficiency_mm: float
     distance_m: float
+    offsets: tuple[float, float, float, float]
+    u_H: float
+    u_Q_L: float
+    u_Q_R: float
+    u_Y_L: float
+    u_Y_R: float
+    u_yq_L: float
+    u_yq_R: float
     safety: SafetySample
 
 
@@ -666,7 +801,17 @@ class StreamingEstimator:
         self._last_t: float | None = None
         self._last_v = 0.0
         self._core = _ScalarCore(params, self.wheelset)
+        self._zero = OffsetStream(params.zeroing, c.nominal_rate_hz)
+        self._u = wheelset_uncertainty(params, wheelset_id)
+        self._creep = _creep_split(params)
+        self._k_alarm = params.safety.alarm_coverage_factor
         self._safety = SafetyStream(_limits(params, self.wheelset), params.safety)
+
+    @property
+    def offset_estimate(self) -> tuple[float, float, float, float]:
+        """The sensor-offset estimates (core.offsets; NaN before the zeroing has enough
+        tangent track), unlike ``SampleEstimate.offsets`` not held at the limits."""
+        return self._zero.estimate
 
     def set_safety(self, safety: SafetyParams) -> None:
         """New safety limits at run time (the node's parameter changes).
@@ -675,6 +820,7 @@ class StreamingEstimator:
         window length itself changes.
         """
         self.params = replace(self.params, safety=safety)
+        self._k_alarm = safety.alarm_coverage_factor
         self._safety.set_limits(_limits(self.params, self.wheelset), safety)
 
     def push(
@@ -762,15 +908,64 @@ class StreamingEstimator:
             if rates is not None:
                 y0, y1, y2, y3 = rates
             kappa = curvature
+            o0, o1, o2, o3 = self._zero.push(True, curvature, speed_m_s, dy_L, dy_R, f_y, f_z)
             core = self._core.evaluate(
-                f_y, f_z, dz_L, dz_R, dy_L, dy_R, y0, y1, y2, y3, speed_m_s, curvature, cant_angle
+                f_y - o2,
+                f_z - o3,
+                dz_L,
+                dz_R,
+                dy_L - o0,
+                dy_R - o1,
+                y0,
+                y1,
+                y2,
+                y3,
+                speed_m_s,
+                curvature,
+                cant_angle,
             )
         else:
             kappa = 0.0
             core = _INVALID_CORE
         H, Q_L, Q_R, Y_L, Y_R, H_unc, Q_L_unc, Q_R_unc, Y_L_unc, Y_R_unc, right, w, vk, r, d = core
         distance = self._distance
-        safety = self._safety.push(t_s, distance, v, kappa, H, Y_L, Y_R, Q_L, Q_R, good)
+        if good:
+            wu = self._u
+            u_h, u_qo, u_qi, m_yo, m_yi = wu.curve if w > 0.0 else wu.tangent
+            q_out, q_in = (Q_R, Q_L) if right else (Q_L, Q_R)
+            q_sum = q_out + q_in  # load_shares_scalar written out
+            if q_sum != 0.0:
+                s_out, s_in = q_out / q_sum, q_in / q_sum
+            else:
+                s_out = s_in = _NAN
+            c_out, c_in = y_sensitivity(self._creep, w, s_out, s_in)  # type: ignore[arg-type]
+            n_out, n_in = c_out * wu.noise_y, c_in * wu.noise_y
+            u_yo = math.sqrt(m_yo * m_yo + n_out * n_out)
+            u_yi = math.sqrt(m_yi * m_yi + n_in * n_in)
+            if right:
+                u_ql, u_qr, u_yl, u_yr = u_qi, u_qo, u_yi, u_yo
+            else:
+                u_ql, u_qr, u_yl, u_yr = u_qo, u_qi, u_yo, u_yi
+            u_yql = yq_uncertainty_scalar(Y_L, Q_L, u_yl, u_ql)
+            u_yqr = yq_uncertainty_scalar(-Y_R, Q_R, u_yr, u_qr)
+        else:
+            u_h = u_ql = u_qr = u_yl = u_yr = u_yql = u_yqr = _NAN
+        k = self._k_alarm
+        if k != 0.0:  # the bounds the alarms judge, as estimate_wheelset
+            safety = self._safety.push(
+                t_s,
+                distance,
+                v,
+                kappa,
+                H + math.copysign(k * u_h, H),
+                Y_L + k * u_yl,
+                Y_R - k * u_yr,
+                Q_L - k * u_ql,
+                Q_R - k * u_qr,
+                good,
+            )
+        else:
+            safety = self._safety.push(t_s, distance, v, kappa, H, Y_L, Y_R, Q_L, Q_R, good)
         return SampleEstimate(
             t_s,
             good,
@@ -790,5 +985,13 @@ class StreamingEstimator:
             r,
             d,
             distance,
+            self._zero.applied,
+            u_h,
+            u_ql,
+            u_qr,
+            u_yl,
+            u_yr,
+            u_yql,
+            u_yqr,
             safety,
         )

@@ -96,6 +96,9 @@ class SafetyParams:
     warn_fraction: float = 0.8
     hysteresis_fraction: float = 0.05
     min_speed_m_s: float = 0.5
+    #: k of the bound the alarms judge: Y/Q from Yf + k u_Y over Q - k u_Q, unloading from
+    #: Q - k u_Q, track shift from |H| + k u_H (core.uncertainty). 0: the estimates.
+    alarm_coverage_factor: float = 0.0
     #: Allow limits more lenient than the standards' (STANDARD_LIMITS); set in the file only.
     override_standard_limits: bool = False
 

@@ -18,6 +18,13 @@ From runs that carry truth:
      ``Y_in - (1 - w) H_f s_in = (w^2 Q_in_f) (b . c)`` (saturation at mu not
      modelled in the fit).
 
+3. with the calibrated coefficients, the model part of the uncertainty
+   (core/uncertainty.py): per wheelset, condition class (tangent: w = 0,
+   curve: w > 0) and quantity, ``q95(|corrected estimate - truth|) / 1.96``
+   over the calibration runs (the first ``skip_start_s`` of each left out, as
+   the evaluation does). The calibration runs are noise-free, so the sensor
+   noise is not in these residuals; the estimator adds it, propagated.
+
 Everything is expressed in the estimator's own V, R, d, w and outer/inner
 (from its curvature estimate), so the fitted coefficients act at run time on
 exactly the numbers they were fitted on. Basis terms come from the base
@@ -45,7 +52,15 @@ from wr_force_monitor.core.distribution import (
 )
 from wr_force_monitor.core.surrogate import FitResult, LinearModel, fit_linear_model
 from wr_force_monitor.core.track import is_canted
+from wr_force_monitor.core.uncertainty import (
+    CONDITION_CLASSES,
+    QUANTITIES,
+    ModelUncertainty,
+    UncertaintyParams,
+    model_uncertainty_n,
+)
 from wr_force_monitor.errors import InputDataError
+from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S
 from wr_force_monitor.evaluation.runs import RunData
 
 FloatArray = npt.NDArray[np.float64]
@@ -351,6 +366,9 @@ def calibrate(
         [r.name for r in runs],
         "calibrate",
     )
+    params = with_estimator(
+        params, uncertainty=fit_uncertainty(runs, params, per_wheelset=per_wheelset)
+    )
     return CalibrationResult(
         params, tuple(fits), tuple(skipped), tuple(r.name for r in runs), tuple(fitted)
     )
@@ -365,6 +383,89 @@ def calibrated_for(params: MonitorParams, runs: Sequence[str], how: str) -> Moni
         calibrated_on=tuple(runs),
     )
     return replace(params, provenance=provenance)
+
+
+#: Seconds at the start of each run left out of the uncertainty fit (start-up transient;
+#: the evaluation's default, evaluation.compare.DEFAULT_SKIP_START_S).
+UNCERTAINTY_SKIP_START_S = DEFAULT_SKIP_START_S
+
+
+def residuals(
+    runs: Sequence[RunData], params: MonitorParams, skip_start_s: float = UNCERTAINTY_SKIP_START_S
+) -> dict[str, dict[str, dict[str, FloatArray]]]:
+    """Wheelset -> class -> quantity -> corrected estimate minus truth [N] (outer/inner
+    as the estimator forms them), pooled over the runs."""
+    parts: dict[str, dict[str, dict[str, list[FloatArray]]]] = {}
+    for run in runs:
+        for wid, est in run.estimate(params).items():
+            truth = run.truth[wid]
+            right = np.asarray(est.outer_is_right, dtype=bool)
+            sgn = np.where(right, -1.0, 1.0)
+            ref = {
+                "H": sgn * truth.H,
+                "Q_out": np.where(right, truth.Q_R, truth.Q_L),
+                "Q_in": np.where(right, truth.Q_L, truth.Q_R),
+                "Y_out": np.where(right, -truth.Y_R, truth.Y_L),
+                "Y_in": np.where(right, -truth.Y_L, truth.Y_R),
+            }
+            value = {
+                "H": est.H_out,
+                "Q_out": est.Q_out,
+                "Q_in": est.Q_in,
+                "Y_out": est.Y_out,
+                "Y_in": est.Y_in,
+            }
+            t = np.asarray(est.t_s, dtype=np.float64)
+            used = est.valid & (t >= t[0] + skip_start_s) if t.size else est.valid
+            curved = np.asarray(est.weight) > 0.0
+            for cls, mask in zip(CONDITION_CLASSES, (used & ~curved, used & curved), strict=True):
+                into = parts.setdefault(wid, {}).setdefault(cls, {})
+                for q in QUANTITIES:
+                    into.setdefault(q, []).append((value[q] - ref[q])[mask])
+    return {
+        wid: {cls: {q: np.concatenate(v) for q, v in per_q.items()} for cls, per_q in c.items()}
+        for wid, c in parts.items()
+    }
+
+
+def _model_uncertainty(per_class: dict[str, dict[str, FloatArray]]) -> ModelUncertainty:
+    values = {
+        cls: tuple(model_uncertainty_n(per_class[cls][q]) for q in QUANTITIES)
+        for cls in CONDITION_CLASSES
+    }
+    return ModelUncertainty(**values)  # type: ignore[arg-type]
+
+
+def fit_uncertainty(
+    runs: Sequence[RunData], params: MonitorParams, *, per_wheelset: bool
+) -> UncertaintyParams:
+    """The model part of the uncertainty from the runs' residuals (module docstring, 3.)."""
+    res = residuals(runs, params)
+    pooled = {
+        cls: {q: np.concatenate([res[w][cls][q] for w in res]) for q in QUANTITIES}
+        for cls in CONDITION_CLASSES
+    }
+    base = params.estimator.uncertainty
+    per = {wid: _model_uncertainty(r) for wid, r in res.items()} if per_wheelset else {}
+    return UncertaintyParams(
+        accelerometer_noise_m_s2=base.accelerometer_noise_m_s2,
+        default=_model_uncertainty(pooled),
+        per_wheelset=per,
+    )
+
+
+def uncertainty_table(params: MonitorParams) -> str:
+    """The model part of the uncertainty [N] per wheelset and class (the default first)."""
+    u = params.estimator.uncertainty
+    lines = [
+        f"{'uncertainty (model part) [N]':<30} {'class':<8} "
+        + " ".join(f"{q:>7}" for q in QUANTITIES)
+    ]
+    for name, mu in (("default", u.default), *u.per_wheelset.items()):
+        for cls in CONDITION_CLASSES:
+            vals = " ".join(f"{x:7.0f}" for x in getattr(mu, cls))
+            lines.append(f"{name:<30} {cls:<8} {vals}")
+    return "\n".join(lines)
 
 
 def with_correction_basis(
@@ -407,4 +508,4 @@ def fit_table(result: CalibrationResult) -> str:
         )
     for s in result.skipped:
         lines.append(f"skipped: {s}")
-    return "\n".join(lines)
+    return "\n".join(lines) + "\n" + uncertainty_table(result.params)

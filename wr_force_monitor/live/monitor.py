@@ -45,6 +45,7 @@ from wr_force_monitor.live.validation import (
 from wr_force_monitor.outputs import (
     SAFETY_FIELDS,
     StatusFields,
+    offset_fields,
     safety_values,
     stale_fields,
     status_fields,
@@ -361,6 +362,15 @@ class MonitorCore:
             raise RuntimeError(f"{wid}: no sample yet")  # pragma: no cover - callers check
         vmap = dict(zip(SAFETY_FIELDS, st.last_values, strict=True))
         return status_fields(wid, vmap, st.pipeline.safety, st.stamp_ns)
+
+    def offset_statuses(self) -> list[tuple[str, StatusFields]]:
+        """Per wheelset with a published sample: the status of its sensor offsets."""
+        zeroing = self.params.estimator.zeroing
+        return [
+            (wid, offset_fields(st.pipeline.estimator.offset_estimate, zeroing))
+            for wid, st in self.wheelsets.items()
+            if st.last_values is not None
+        ]
 
     def input_counts(self, wid: str) -> list[tuple[str, str]]:
         """KeyValues: accepted and bad messages per input of the wheelset."""

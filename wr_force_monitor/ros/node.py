@@ -63,6 +63,7 @@ from wr_force_monitor.live.recorder import STATUS_NAME, NodeRecorder, selected_t
 from wr_force_monitor.outputs import (
     SAFETY_FIELDS,
     StatusFields,
+    offset_status_name,
     status_record,
     wrench_values,
 )
@@ -426,6 +427,7 @@ class MonitorNode(Node):
             status_record(w, (lv, msg, keys + self.core.input_counts(w)))
             for w, (lv, msg, keys) in statuses
         ]
+        diag += [status_record(w, f, offset_status_name(w)) for w, f in self.core.offset_statuses()]
         diag.append(status_record("recorder", self.recorder.status(), STATUS_NAME))
         diag += self._input_statuses(now)
         diag.append(self._safety_status())

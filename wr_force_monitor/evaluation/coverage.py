@@ -1,0 +1,138 @@
+"""Coverage of the published uncertainty: how often the truth lies inside the 95 % band.
+
+For every run, wheelset, quantity and section (tangent / curve / total, from
+the truth's section code as in :mod:`wr_force_monitor.evaluation.compare`):
+the share of samples with ``|estimate - truth| <= 1.96 u``, u the standard
+uncertainty the estimator published with the estimate (core/uncertainty.py).
+A calibrated uncertainty covers about 95 %; the issue's goal is 93-97 % per
+quantity. Quantities: ``H`` (outwards), ``Q_outer``, ``Q_inner``,
+``Y_outer``, ``Y_inner`` (lateral outwards), ``YQ_outer``, ``YQ_inner``
+(field-side Y/Q of each wheel, where the truth's Q > 0). The first
+``skip_start_s`` of a run are left out, as in every metric.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from wr_force_monitor.config.params import MonitorParams
+from wr_force_monitor.core.estimator import WheelsetEstimate
+from wr_force_monitor.core.uncertainty import COVERAGE_FACTOR_95
+from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S
+from wr_force_monitor.evaluation.runs import RunData
+from wr_force_monitor.evaluation.sections import section_masks
+from wr_force_monitor.evaluation.truth import WheelsetTruth
+
+FloatArray = npt.NDArray[np.float64]
+
+COVERAGE_QUANTITIES: tuple[str, ...] = (
+    "H",
+    "Q_outer",
+    "Q_inner",
+    "Y_outer",
+    "Y_inner",
+    "YQ_outer",
+    "YQ_inner",
+)
+#: The issue's goal for the 95 % band, per quantity on the test runs [%].
+COVERAGE_GOAL_PCT = (93.0, 97.0)
+
+
+@dataclass(frozen=True)
+class Coverage:
+    inside: int  # samples with |estimate - truth| <= 1.96 u
+    samples: int
+
+    @property
+    def pct(self) -> float:
+        return 100.0 * self.inside / self.samples if self.samples else float("nan")
+
+    def __add__(self, other: Coverage) -> Coverage:
+        return Coverage(self.inside + other.inside, self.samples + other.samples)
+
+
+def _series(
+    est: WheelsetEstimate, truth: WheelsetTruth
+) -> dict[str, tuple[FloatArray, FloatArray, FloatArray]]:
+    """quantity -> (estimate, truth, u), outer/inner by the estimator's outer wheel."""
+    right = np.asarray(est.outer_is_right, dtype=bool)
+    sgn = np.where(right, -1.0, 1.0)
+
+    def pick(r: FloatArray, left: FloatArray) -> FloatArray:
+        return np.where(right, r, left)
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        yq_l = np.where(truth.Q_L > 0.0, truth.Y_L / truth.Q_L, np.nan)
+        yq_r = np.where(truth.Q_R > 0.0, -truth.Y_R / truth.Q_R, np.nan)
+        e_yq_l = np.where(est.Q_L > 0.0, est.Y_L / est.Q_L, np.nan)
+        e_yq_r = np.where(est.Q_R > 0.0, -est.Y_R / est.Q_R, np.nan)
+    return {
+        "H": (est.H_out, sgn * truth.H, est.u_H),
+        "Q_outer": (est.Q_out, pick(truth.Q_R, truth.Q_L), pick(est.u_Q_R, est.u_Q_L)),
+        "Q_inner": (est.Q_in, pick(truth.Q_L, truth.Q_R), pick(est.u_Q_L, est.u_Q_R)),
+        "Y_outer": (est.Y_out, pick(-truth.Y_R, truth.Y_L), pick(est.u_Y_R, est.u_Y_L)),
+        "Y_inner": (est.Y_in, pick(-truth.Y_L, truth.Y_R), pick(est.u_Y_L, est.u_Y_R)),
+        "YQ_outer": (pick(e_yq_r, e_yq_l), pick(yq_r, yq_l), pick(est.u_yq_R, est.u_yq_L)),
+        "YQ_inner": (pick(e_yq_l, e_yq_r), pick(yq_l, yq_r), pick(est.u_yq_L, est.u_yq_R)),
+    }
+
+
+def run_coverage(
+    run: RunData, params: MonitorParams, skip_start_s: float = DEFAULT_SKIP_START_S
+) -> dict[str, dict[str, dict[str, Coverage]]]:
+    """wheelset -> quantity -> section -> Coverage of one run."""
+    out: dict[str, dict[str, dict[str, Coverage]]] = {}
+    for wid, est in run.estimate(params).items():
+        truth = run.truth[wid]
+        t = np.asarray(est.t_s, dtype=np.float64)
+        late = t >= t[0] + skip_start_s if t.size else np.zeros(0, dtype=bool)
+        masks = section_masks(truth.section)
+        per_q: dict[str, dict[str, Coverage]] = {}
+        for q, (e, ref, u) in _series(est, truth).items():
+            ok = late & np.isfinite(e) & np.isfinite(ref) & np.isfinite(u)
+            inside = np.abs(e - ref) <= COVERAGE_FACTOR_95 * u
+            per_q[q] = {
+                sec: Coverage(int(np.sum(inside & ok & m)), int(np.sum(ok & m)))
+                for sec, m in masks.items()
+            }
+        out[wid] = per_q
+    return out
+
+
+def pooled(
+    coverages: Iterable[Mapping[str, Mapping[str, Mapping[str, Coverage]]]],
+) -> dict[str, dict[str, Coverage]]:
+    """quantity -> section -> Coverage summed over runs and wheelsets."""
+    total: dict[str, dict[str, Coverage]] = {}
+    for cov in coverages:
+        for per_q in cov.values():
+            for q, per_s in per_q.items():
+                for sec, c in per_s.items():
+                    into = total.setdefault(q, {})
+                    into[sec] = into.get(sec, Coverage(0, 0)) + c
+    return total
+
+
+def coverage_table(groups: Sequence[tuple[str, dict[str, dict[str, Coverage]]]]) -> str:
+    """One row per group (a run or a condition class) and section: coverage % per quantity."""
+    lo, hi = COVERAGE_GOAL_PCT
+    head = f"{'runs':<28} {'section':<8} " + " ".join(f"{q:>9}" for q in COVERAGE_QUANTITIES)
+    lines = [
+        f"coverage of the 95 % band [% of samples] (goal {lo:g}-{hi:g} %; * outside it)",
+        head,
+        "-" * len(head),
+    ]
+    for name, cov in groups:
+        for sec in ("tangent", "curve", "total"):
+            cells = []
+            for q in COVERAGE_QUANTITIES:
+                c = cov.get(q, {}).get(sec, Coverage(0, 0))
+                p = c.pct
+                mark = "" if not c.samples or lo <= p <= hi else "*"
+                cells.append(f"{p:8.1f}{mark or ' '}" if c.samples else f"{'-':>8} ")
+            lines.append(f"{name:<28} {sec:<8} " + " ".join(cells))
+    return "\n".join(lines)

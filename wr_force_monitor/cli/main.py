@@ -29,6 +29,7 @@ COMMANDS: tuple[str, ...] = (
     "replay",
     "play",
     "evaluate",
+    "coverage",
     "assess",
     "fleet",
     "node",

@@ -32,9 +32,10 @@ def test_window_mean_by_hand() -> None:
     x = np.zeros((n, 4))
     x[:, 0] = np.arange(n) * 1e-5
     x[:, 3] = GRAVITY + 0.1  # f_z reads 0.1 m/s^2 high
-    est = estimate_offsets(x, np.ones(n, bool), P, RATE).estimate
-    assert np.isnan(est[3, 0])  # 4 samples < the 5 of min_time_s
-    assert est[4, 0] == pytest.approx(2e-5)  # mean of 0..4
+    t = np.arange(n) / RATE
+    est = estimate_offsets(t, x, np.ones(n, bool), P, RATE).estimate
+    assert np.isnan(est[4, 0]) and np.isnan(est[3, 2])  # before min_time_s (0.5 s)
+    assert est[5, 0] == pytest.approx(2.5e-5)  # 0.5 s after the first sample: mean of 0..5
     assert est[19, 0] == pytest.approx(9.5e-5)  # mean of 0..19: the window is full
     assert est[29, 0] == pytest.approx(19.5e-5)  # mean of 10..29: slid by 10
     assert est[29, 3] == pytest.approx(0.1)  # minus the target g
@@ -49,7 +50,8 @@ def test_only_tangent_moving_valid_samples_count_and_the_last_value_holds() -> N
     x = np.zeros((5, 4))
     x[:, 1] = [1e-4, 9.0, 9.0, 9.0, 3e-4]
     one = replace(P, min_time_s=0.0)
-    est = estimate_offsets(x, qualifies(good, kappa, v, one), one, RATE).estimate
+    t = np.arange(5) / RATE
+    est = estimate_offsets(t, x, qualifies(good, kappa, v, one), one, RATE).estimate
     assert est[:, 1].tolist() == pytest.approx([1e-4, 1e-4, 1e-4, 1e-4, 2e-4])
 
 
@@ -58,7 +60,7 @@ def test_an_offset_beyond_its_limit_is_held_there_and_reported() -> None:
     x[:, 0] = 8e-4  # 0.8 mm: beyond the 0.5 mm limit
     x[:, 2] = -0.05
     x[:, 3] = GRAVITY
-    r = estimate_offsets(x, np.ones(10, bool), P, RATE)
+    r = estimate_offsets(np.arange(10) / RATE, x, np.ones(10, bool), P, RATE)
     assert r.applied[-1].tolist() == pytest.approx([5e-4, 0.0, -0.05, 0.0])
     assert r.applied[0].tolist() == [0.0, 0.0, 0.0, 0.0]  # before min_time_s: nothing
     assert beyond_limits(tuple(r.estimate[-1]), P) == (True, False, False, False)
@@ -67,13 +69,16 @@ def test_an_offset_beyond_its_limit_is_held_there_and_reported() -> None:
 
 def test_disabled_applies_nothing() -> None:
     x = np.full((10, 4), 1e-4)
-    r = estimate_offsets(x, np.ones(10, bool), replace(P, enabled=False), RATE)
+    r = estimate_offsets(
+        np.arange(10) / RATE, x, np.ones(10, bool), replace(P, enabled=False), RATE
+    )
     assert np.all(r.applied == 0.0) and np.all(np.isnan(r.estimate))
     s = OffsetStream(replace(P, enabled=False), RATE)
-    assert s.push(True, 0.0, 5.0, 1e-4, 1e-4, 1e-4, 1e-4) == (0.0, 0.0, 0.0, 0.0)
+    assert s.push(0.0, True, 0.0, 5.0, 1e-4, 1e-4, 1e-4, 1e-4) == (0.0, 0.0, 0.0, 0.0)
 
 
 _row = st.tuples(
+    st.floats(0.001, 0.2),  # time step [s]
     st.booleans(),  # valid
     st.sampled_from([0.0, 5e-5, -5e-5, 1 / 300, -1 / 89]),  # curvature
     st.sampled_from([0.0, 1.0, 3.0, 8.0]),  # speed
@@ -88,14 +93,17 @@ _row = st.tuples(
 @given(st.lists(_row, min_size=1, max_size=120), st.sampled_from([0.4, 2.0, 100.0]))
 def test_stream_equals_batch_bitwise(rows: list[tuple[object, ...]], window_s: float) -> None:
     p = replace(P, window_s=window_s, max_deflection_offset_m=4e-4)
-    good = np.array([r[0] for r in rows], dtype=bool)
-    kappa, v = (np.array([r[i] for r in rows], dtype=np.float64) for i in (1, 2))
-    x = np.array([r[3:] for r in rows], dtype=np.float64)
-    batch = estimate_offsets(x, qualifies(good, kappa, v, p), p, RATE)
+    t = np.cumsum([r[0] for r in rows])
+    good = np.array([r[1] for r in rows], dtype=bool)
+    kappa, v = (np.array([r[i] for r in rows], dtype=np.float64) for i in (2, 3))
+    x = np.array([r[4:] for r in rows], dtype=np.float64)
+    batch = estimate_offsets(t, x, qualifies(good, kappa, v, p), p, RATE)
     s = OffsetStream(p, RATE)
     applied, est = [], []
-    for i, r in enumerate(rows):
-        applied.append(s.push(bool(r[0]), float(kappa[i]), float(v[i]), *map(float, x[i])))
+    for i in range(len(rows)):
+        applied.append(
+            s.push(float(t[i]), bool(good[i]), float(kappa[i]), float(v[i]), *map(float, x[i]))
+        )
         est.append(s.estimate)
     np.testing.assert_array_equal(np.array(applied), batch.applied)
     np.testing.assert_array_equal(np.array(est), batch.estimate)

@@ -574,6 +574,7 @@ def estimate_wheelset(
     filt = rate_filter(1.0 / c.nominal_rate_hz, c.deflection_noise_m, c.deflection_accel_m_s2)
     rates = _rates(filt, signals, good)
     zero = estimate_offsets(
+        t,
         np.stack([dyl, dyr, f_y, f_z], axis=1),
         qualifies(good, kappa, v, params.zeroing),
         params.zeroing,
@@ -908,7 +909,7 @@ class StreamingEstimator:
             if rates is not None:
                 y0, y1, y2, y3 = rates
             kappa = curvature
-            o0, o1, o2, o3 = self._zero.push(True, curvature, speed_m_s, dy_L, dy_R, f_y, f_z)
+            o0, o1, o2, o3 = self._zero.push(t_s, True, curvature, speed_m_s, dy_L, dy_R, f_y, f_z)
             core = self._core.evaluate(
                 f_y - o2,
                 f_z - o3,

@@ -31,8 +31,9 @@ apart from passengers without a known load (a weighing at the depot).
 Limits: an offset beyond ``max_deflection_offset_m`` /
 ``max_acceleration_offset_m_s2`` is a sensor or mounting fault, not a zero
 drift: the applied offset is held at the limit and the node reports it on
-/diagnostics (:func:`wr_force_monitor.outputs.offset_fields`). Before
-``min_time_s`` of qualifying running no offset is applied (NaN estimate).
+/diagnostics (:func:`wr_force_monitor.outputs.offset_fields`). Until
+``min_time_s`` after the first qualifying sample (by the stamps, so a lost
+sample does not move the start) no offset is applied (NaN estimate).
 
 Batch (:func:`estimate_offsets`) and stream (:class:`OffsetStream`) compute
 the window means from the same running sums in the same order, so they are
@@ -72,7 +73,7 @@ class ZeroingParams:
     min_speed_m_s: float = 2.0
     #: Qualifying running time averaged (a sliding window over qualifying samples).
     window_s: float = 60.0
-    #: Qualifying running time before an offset is applied.
+    #: Time from the first qualifying sample before an offset is applied.
     min_time_s: float = 3.0
     #: Offsets beyond these are faults: held at the limit and reported.
     max_deflection_offset_m: float = 5.0e-4  # 2.5 kN of lateral primary force per axle box
@@ -80,9 +81,6 @@ class ZeroingParams:
 
     def window_samples(self, rate_hz: float) -> int:
         return max(1, round(self.window_s * rate_hz))
-
-    def min_samples(self, rate_hz: float) -> int:
-        return max(1, round(self.min_time_s * rate_hz))
 
     def limits(self) -> tuple[float, float, float, float]:
         d, a = self.max_deflection_offset_m, self.max_acceleration_offset_m_s2
@@ -116,7 +114,11 @@ def _applied(estimate: FloatArray, limits: tuple[float, ...]) -> FloatArray:
 
 
 def estimate_offsets(
-    channels: FloatArray, qualifying: BoolArray, params: ZeroingParams, rate_hz: float
+    t_s: FloatArray,
+    channels: FloatArray,
+    qualifying: BoolArray,
+    params: ZeroingParams,
+    rate_hz: float,
 ) -> OffsetEstimate:
     """Batch: ``channels`` (n, 4) in the order of :data:`OFFSET_CHANNELS`."""
     x = np.asarray(channels, dtype=np.float64)
@@ -131,7 +133,8 @@ def estimate_offsets(
         k = np.arange(1, idx.size + 1)
         start = np.maximum(k - params.window_samples(rate_hz), 0)
         means = (csum[k] - csum[start]) / (k - start)[:, None]
-        means[k < params.min_samples(rate_hz)] = np.nan
+        t_q = np.asarray(t_s, dtype=np.float64)[idx]
+        means[~(t_q - t_q[0] >= params.min_time_s)] = np.nan
         # each sample holds the value of the last qualifying sample at or before it
         last = np.searchsorted(idx, np.arange(n), side="right") - 1
         have = last >= 0
@@ -147,15 +150,15 @@ class OffsetStream:
 
     __slots__ = (
         "_applied",
-        "_count",
         "_enabled",
         "_estimate",
         "_history",
         "_limits",
         "_max_kappa",
-        "_min_count",
         "_min_speed",
+        "_min_time",
         "_sums",
+        "_t_first",
         "_window",
     )
 
@@ -164,9 +167,9 @@ class OffsetStream:
         self._max_kappa = params.max_curvature_1_per_m
         self._min_speed = params.min_speed_m_s
         self._window = params.window_samples(rate_hz)
-        self._min_count = params.min_samples(rate_hz)
+        self._min_time = params.min_time_s
+        self._t_first: float | None = None
         self._limits = params.limits()
-        self._count = 0
         self._sums = (0.0, 0.0, 0.0, 0.0)
         # the running sums before each of the last `window` qualifying samples
         self._history: deque[tuple[float, float, float, float]] = deque(maxlen=self._window)
@@ -186,6 +189,7 @@ class OffsetStream:
 
     def push(
         self,
+        t_s: float,
         good: bool,
         curvature: float,
         speed_m_s: float,
@@ -213,8 +217,9 @@ class OffsetStream:
         s2 = s2 + (f_y - 0.0)
         s3 = s3 + (f_z - GRAVITY)
         self._sums = (s0, s1, s2, s3)
-        self._count += 1
-        if self._count < self._min_count:
+        if self._t_first is None:
+            self._t_first = t_s
+        if not t_s - self._t_first >= self._min_time:
             return self._applied
         e = ((s0 - b0) / m, (s1 - b1) / m, (s2 - b2) / m, (s3 - b3) / m)
         self._estimate = e

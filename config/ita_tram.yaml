@@ -4,6 +4,7 @@
 # Base parameters: ita_tram_paper.yaml
 # Calibrated on: grid_R89_V10_h0, grid_R89_V10_h52, grid_R89_V15_h0, grid_R89_V15_h52, grid_R89_V15_h100, grid_R89_V20_h0, grid_R89_V20_h52, grid_R89_V20_h100, grid_R89_V25_h0, grid_R89_V25_h52, grid_R89_V25_h100, grid_R89_V30_h0, grid_R89_V30_h52, grid_R89_V30_h100, grid_R150_V10_h0, grid_R150_V10_h52, grid_R150_V15_h0, grid_R150_V15_h52, grid_R150_V20_h0, grid_R150_V20_h52, grid_R150_V20_h100, grid_R150_V25_h0, grid_R150_V25_h52, grid_R150_V25_h100, grid_R150_V30_h0, grid_R150_V30_h52, grid_R150_V30_h100, grid_R240_V10_h0, grid_R240_V10_h52, grid_R240_V15_h0, grid_R240_V15_h52, grid_R240_V20_h0, grid_R240_V20_h52, grid_R240_V25_h0, grid_R240_V25_h52, grid_R240_V25_h100, grid_R240_V30_h0, grid_R240_V30_h52, grid_R240_V30_h100, grid_R300_V10_h0, grid_R300_V10_h52, grid_R300_V15_h0, grid_R300_V15_h52, grid_R300_V20_h0, grid_R300_V20_h52, grid_R300_V25_h0, grid_R300_V25_h52, grid_R300_V30_h0, grid_R300_V30_h52, grid_R300_V30_h100, grid_T_V10, grid_T_V15, grid_T_V20, grid_T_V25, grid_T_V30
 # Chosen on held-out runs (HO_clean, HO_noise, HO_noise_bias, HO_irregular, OUT_speed, OUT_radius, OUT_cant, OUT_friction): creep, per-wheelset, rich bases
+# Uncertainty (model part): evaluation.calibration.fit_uncertainty on the same grid runs.
 /**:
   ros__parameters:
     alarm_period_s: 1.0
@@ -277,8 +278,48 @@
               coefficients: [-0.01878043136080842, -1.1073839568234531, 0.00014827934504344406, 0.0009934174879259845,
                 -1.133336823042505e-05]
     safety: {window_length_m: 2.0, yq_limit_small_radius: 1.2, yq_limit_large_radius: 0.8, yq_radius_boundary_m: 250.0,
-      use_nadal_for_flange_climb: true, flange_climb_duration_s: 0.05, prudhomme_alpha: 1.0, unloading_limit: 0.6,
-      warn_fraction: 0.8, hysteresis_fraction: 0.05, min_speed_m_s: 0.5, override_standard_limits: false}
+      use_nadal_for_flange_climb: true, flange_climb_duration_s: 0.05, flange_climb_friction: 0.5, prudhomme_alpha: 1.0,
+      unloading_limit: 0.6, warn_fraction: 0.8, hysteresis_fraction: 0.05, min_speed_m_s: 0.5, alarm_coverage_factor: 0.0,
+      override_standard_limits: false}
+    zeroing: {enabled: true, max_curvature_1_per_m: 0.0001, min_speed_m_s: 2.0, window_s: 60.0, min_time_s: 3.0,
+      max_deflection_offset_m: 0.0005, max_acceleration_offset_m_s2: 0.3}
+    uncertainty:
+      accelerometer_noise_m_s2: 0.02
+      tangent: {H: 0.0, Q_out: 0.19615758856818238, Q_in: 0.19615758856818238, Y_out: 75.97547427630863,
+        Y_in: 75.97547427630863}
+      curve: {H: 29.608620507679873, Q_out: 150.36113799794364, Q_in: 152.12905571849777, Y_out: 539.4596383953613,
+        Y_in: 541.42332850369}
+      per_wheelset:
+        ws1:
+          tangent: {H: 0.0, Q_out: 0.19615758955008347, Q_in: 0.19615758955008347, Y_out: 49.773043588015,
+            Y_in: 49.773043588015}
+          curve: {H: 27.293460464552567, Q_out: 75.37352185139835, Q_in: 73.57407943901404, Y_out: 269.1733542430915,
+            Y_in: 266.96876307595613}
+        ws2:
+          tangent: {H: 0.0, Q_out: 0.16517745197902156, Q_in: 0.16517745197902156, Y_out: 49.77316774843701,
+            Y_in: 49.77316774843701}
+          curve: {H: 29.42266757208588, Q_out: 163.08832637507294, Q_in: 177.37752344485557, Y_out: 606.6189160000348,
+            Y_in: 604.7508351518389}
+        ws3:
+          tangent: {H: 0.0, Q_out: 0.14887837867170536, Q_in: 0.14887837867170536, Y_out: 75.97547427632561,
+            Y_in: 75.97547427632561}
+          curve: {H: 27.138038506266998, Q_out: 82.38609693126419, Q_in: 79.42529179610625, Y_out: 397.0375654416601,
+            Y_in: 398.12396208383774}
+        ws4:
+          tangent: {H: 0.0, Q_out: 0.14887845526370333, Q_in: 0.14887845526370333, Y_out: 75.97547427632135,
+            Y_in: 75.97547427632135}
+          curve: {H: 37.07581299190826, Q_out: 203.83284687512372, Q_in: 204.14666240322828, Y_out: 759.2199140532789,
+            Y_in: 757.0685725983604}
+        ws5:
+          tangent: {H: 0.0, Q_out: 0.16517749136272195, Q_in: 0.16517749136272195, Y_out: 49.77316774841948,
+            Y_in: 49.77316774841948}
+          curve: {H: 23.032415920198634, Q_out: 54.4722845099196, Q_in: 53.17859566871039, Y_out: 243.49151012907927,
+            Y_in: 242.84113182597264}
+        ws6:
+          tangent: {H: 0.0, Q_out: 0.19615755029065204, Q_in: 0.19615755029065204, Y_out: 49.7730435880012,
+            Y_in: 49.7730435880012}
+          curve: {H: 29.706054783446305, Q_out: 150.0379044523507, Q_in: 150.04986827102056, Y_out: 574.4090212755862,
+            Y_in: 573.7664483406413}
     recorder:
       enabled: false
       folder: recordings

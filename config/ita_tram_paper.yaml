@@ -115,12 +115,36 @@
       yq_radius_boundary_m: 250.0
       use_nadal_for_flange_climb: true  # instantaneous Y/Q against Nadal(flange angle, mu)
       flange_climb_duration_s: 0.05   # Y/Q over its limit longer than this -> ERROR
+      flange_climb_friction: 0.5      # mu of Nadal's limit: dry rail (conservative), not the nominal 0.32
       prudhomme_alpha: 1.0            # 0.85 for freight
       unloading_limit: 0.6            # (Q0 - Q) / Q0, EN 14363 twist test
       warn_fraction: 0.8              # WARN at this fraction of a limit
       hysteresis_fraction: 0.05       # a level clears below (level fraction - this) of the limit
       min_speed_m_s: 0.5              # below this no Y/Q alarm (standstill)
+      alarm_coverage_factor: 0.0      # k: alarms judge estimate + k u (0: the estimates; docs/estimator.md)
       override_standard_limits: false # true allows limits more lenient than EN 14363's (file only)
+
+    # Sensor-offset zeroing on tangent track (docs/estimator.md, "Sensor offsets"): the
+    # lateral deflections and the axle-box accelerometers are zeroed against their
+    # tangent-track means (dy 0, f_y 0, f_z g); an offset beyond its limit is held there
+    # and reported on /diagnostics. The vertical deflections are not zeroed (payload).
+    zeroing:
+      enabled: true
+      max_curvature_1_per_m: 1.0e-4   # tangent: R >= 10 km
+      min_speed_m_s: 2.0              # no zeroing at standstill
+      window_s: 60.0                  # qualifying running time averaged
+      min_time_s: 3.0                 # from the first qualifying sample until an offset is applied
+      max_deflection_offset_m: 5.0e-4 # 0.5 mm = 2.5 kN of lateral primary force per axle box
+      max_acceleration_offset_m_s2: 0.3
+
+    # Standard uncertainty of every estimate (docs/estimator.md, "Uncertainty"): the
+    # model part per condition class [N] (H, Q_out, Q_in, Y_out, Y_in; `calibrate` fits
+    # it from the calibration residuals, optionally per_wheelset) and the sensor noise,
+    # propagated (deflection noise from the Kalman tuning, accelerometer noise below).
+    uncertainty:
+      accelerometer_noise_m_s2: 0.02  # std of one axle-box accelerometer sample, each axis
+      tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
+      curve: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
 
     # Recorder inside the node (rosbag2-compatible MCAP).
     recorder:

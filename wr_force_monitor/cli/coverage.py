@@ -6,6 +6,9 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from wr_force_monitor.cli.params_option import add_params_argument, params_path
+from wr_force_monitor.cli.progress import add_progress_argument
+
 DESCRIPTION = """\
 Runs the estimator over each run as replay does and counts, per quantity
 (H, Q outer/inner, Y outer/inner, Y/Q outer/inner) and section (tangent,
@@ -24,7 +27,7 @@ def register(subparsers: Any) -> None:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     p.add_argument("runs", nargs="+", type=Path, metavar="RUN", help=".mcap recording")
-    p.add_argument("--params", required=True, type=Path, help="parameter file (YAML)")
+    add_params_argument(p)
     p.add_argument(
         "--group",
         action="append",
@@ -38,6 +41,7 @@ def register(subparsers: Any) -> None:
         default=1.0,
         help="leave the first seconds of each run out (default 1.0, as evaluate)",
     )
+    add_progress_argument(p)
     p.set_defaults(func=run)
 
 
@@ -56,7 +60,9 @@ def run(args: argparse.Namespace) -> int:
         if not sep or not name or not members:
             raise InputDataError(f"--group {g!r}: must be NAME=RUN,RUN,...")
         groups[name] = [m for m in members.split(",") if m]
-    loaded = workflow.load(args.params, args.runs, None)
+    loaded = workflow.load(
+        params_path(args), args.runs, None, command="coverage", progress=args.progress
+    )
     per_run = {r.name: run_coverage(r, loaded.params, args.skip_start_s) for r in loaded.runs}
     for name, members in groups.items():
         unknown = [m for m in members if m not in per_run]

@@ -25,6 +25,7 @@ setup(
         (f"share/{PACKAGE}", ["package.xml"]),
         (f"share/{PACKAGE}/config", glob("config/*.yaml")),
         (f"share/{PACKAGE}/config/scenarios", glob("config/scenarios/*.yaml")),
+        (f"share/{PACKAGE}/config/campaign", glob("config/campaign/*.yaml")),
         (f"share/{PACKAGE}/launch", glob("launch/*.py")),
         # diagnostic_aggregator analyzers and the Foxglove layout (docs/dashboard.md)
         (f"share/{PACKAGE}/dashboard", glob(f"{PACKAGE}/dashboard/share/*")),

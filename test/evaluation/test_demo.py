@@ -24,16 +24,14 @@ class Counting:
         syn.write_run(self.sc, load_params(self.params_path), path)
 
 
-HELD = (
-    syn.Scenario("ho_a", 18.0, 150.0, 30.0),
-    syn.Scenario("ho_b", 22.0, 200.0, 10.0, left=False),
-)
+VALIDATION = (syn.Scenario("va", 18.0, 150.0, 30.0),)
+TEST = (syn.Scenario("ta", 20.0, 180.0, 20.0), syn.Scenario("tb", 22.0, 200.0, 10.0, left=False))
 
 
 def _specs(params_path: Path, tag: str = "v1") -> tuple[list[RunSpec], list[Counting]]:
     makers = []
     specs = []
-    for role, scs in (("grid", syn.GRID), ("held_out", HELD)):
+    for role, scs in (("calibration", syn.GRID), ("validation", VALIDATION), ("test", TEST)):
         for sc in scs:
             m = Counting(sc, params_path)
             makers.append(m)
@@ -41,10 +39,9 @@ def _specs(params_path: Path, tag: str = "v1") -> tuple[list[RunSpec], list[Coun
                 RunSpec(
                     sc.name,
                     role,
-                    "calibration grid" if role == "grid" else "inside the grid range",
+                    "calibration_grid" if role == "calibration" else "smooth",
                     fingerprint(repr(sc), tag),
                     m,
-                    noisy=sc.name == "ho_b",
                 )
             )
     return specs, makers
@@ -57,29 +54,30 @@ def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     specs, makers = _specs(params_path)
     outcome = run_campaign(specs, params_path, out, progress=False, log=lines.append)
     assert all(m.calls == 1 for m in makers)
-    # the synthetic truth splits H like the creep model: it must win on the held-out runs
+    # the synthetic truth splits H like the creep model: it must win on the validation run
     assert outcome.chosen.startswith("creep")
     cal = load_params(outcome.calibrated)
     assert cal.estimator.distribution.model == "creep"
+    header = outcome.calibrated.read_text().splitlines()[:3]
+    assert any("Chosen on validation runs (va)" in h for h in header)
     doc = json.loads(outcome.evaluation_json.read_text())
     validate_json(doc)
-    assert [r["name"] for r in doc["runs"]] == ["ho_a", "ho_b"]
+    # only the test runs are evaluated for the figures
+    assert [r["name"] for r in doc["runs"]] == ["ta", "tb"]
     y = doc["runs"][1]["variants"]["corrected"]["ws1"]["Y_inner"]["curve"]["agreement_pct"]
     assert y == pytest.approx(100.0, abs=1e-4)
     assert outcome.report.exists() and outcome.report.stat().st_size > 100_000
     text = outcome.text
-    assert "Table 6" in text and "Robustness" in text and "Goals" in text
-    assert "ho_b" in text.split("Goals")[1]  # only the noisy held-out run is judged
-    # one noisy run -> 6 checks, raw and after the 20 Hz low-pass
-    assert "6 of 6 goal checks met on the raw signals" in text
-    assert "ho_b@20Hz" in text
-    assert text.count("6 of 6 goal checks met") == 2
+    assert "Table 6" in text and "Test runs" in text and "Goals" in text
+    assert "va" in text.split("Validation runs")[1].split("Table 4")[0]
+    # two smooth test runs -> 2 x 4 checks of the smooth goal set
+    assert "8 of 8 goal checks met" in text
     # second time: nothing is simulated again
     specs2, makers2 = _specs(params_path)
     lines.clear()
     run_campaign(specs2, params_path, out, progress=False, log=lines.append)
     assert all(m.calls == 0 for m in makers2)
-    assert any("reusing 7 simulated run(s)" in ln for ln in lines)
+    assert any("reusing 8 simulated run(s)" in ln for ln in lines)
 
 
 def test_changed_scenario_is_simulated_again(tmp_path: Path) -> None:
@@ -95,13 +93,16 @@ def test_changed_scenario_is_simulated_again(tmp_path: Path) -> None:
     assert makers[0].calls == 1  # --fresh
 
 
-def test_campaign_needs_grid_and_held_out_runs(tmp_path: Path) -> None:
+@pytest.mark.parametrize(
+    ("left_out", "message"),
+    [("calibration", "no calibration runs"), ("validation", "no validation"), ("test", "no test")],
+)
+def test_campaign_needs_all_three_roles(tmp_path: Path, left_out: str, message: str) -> None:
     params_path = syn.write_params(tmp_path / "params.yaml")
-    specs, _ = _specs(params_path)
-    with pytest.raises(InputDataError, match="no held-out runs"):
-        run_campaign([s for s in specs if s.role == "grid"], params_path, tmp_path, progress=False)
-    with pytest.raises(InputDataError, match="no calibration"):
-        run_campaign([s for s in specs if s.role != "grid"], params_path, tmp_path, progress=False)
+    specs, makers = _specs(params_path)
+    with pytest.raises(InputDataError, match=message):
+        run_campaign([s for s in specs if s.role != left_out], params_path, tmp_path)
+    assert all(m.calls == 0 for m in makers)  # refused before simulating anything
 
 
 def test_reference_fingerprint_ignores_estimator_settings(tmp_path: Path) -> None:
@@ -122,7 +123,13 @@ def test_runs_can_be_simulated_by_two_workers(tmp_path: Path) -> None:
     import functools
 
     specs = [
-        RunSpec(f"r{i}", "grid", "c", fingerprint(str(i)), functools.partial(_write_marker, str(i)))
+        RunSpec(
+            f"r{i}",
+            "calibration",
+            "c",
+            fingerprint(str(i)),
+            functools.partial(_write_marker, str(i)),
+        )
         for i in range(3)
     ]
     paths = ensure_runs(specs, tmp_path, progress=False, log=lambda s: None, jobs=2)
@@ -139,8 +146,8 @@ def test_a_failing_run_is_not_recorded_as_simulated(tmp_path: Path) -> None:
     import functools
 
     specs = [
-        RunSpec("ok", "grid", "c", fingerprint("ok"), functools.partial(_write_marker, "x")),
-        RunSpec("bad", "grid", "c", fingerprint("bad"), _refuse),
+        RunSpec("ok", "calibration", "c", fingerprint("ok"), functools.partial(_write_marker, "x")),
+        RunSpec("bad", "calibration", "c", fingerprint("bad"), _refuse),
     ]
     with pytest.raises(InputDataError, match=r"cannot simulate bad\.mcap\.part"):
         ensure_runs(specs, tmp_path, progress=False, log=lambda s: None, jobs=2)

@@ -9,11 +9,12 @@ from pathlib import Path
 from typing import Any
 
 DESCRIPTION = """\
-Simulates the calibration grid, the paper's scenarios S1-S4 and held-out runs
-with the reference model (reusing runs in OUT/runs whose scenario is unchanged),
-calibrates on the grid, compares the paper's distribution family with the creep
-model (global and per-wheelset coefficients) on the held-out runs, evaluates
-S1-S4 and the held-out runs, and writes OUT/calibrated.yaml,
+Simulates the evaluation campaign of CAMPAIGN/ (calibration.yaml, validation.yaml,
+test.yaml: docs/evaluation.md) with the reference model, reusing runs in OUT/runs
+whose scenario and model are unchanged; calibrates on the calibration runs only,
+compares the paper's distribution family with the creep model (global and
+per-wheelset coefficients, two correction bases) on the validation runs only,
+evaluates the test runs with the chosen file, and writes OUT/calibrated.yaml,
 OUT/evaluation.json and OUT/report.html. Without the reference model it runs
 the estimator over the bundled recording and prints a per-wheelset summary."""
 
@@ -37,6 +38,17 @@ def register(subparsers: Any) -> None:
     p.add_argument("--out", type=Path, default=Path("out/demo"), help="output folder")
     p.add_argument("--params", type=Path, default=None, help="base parameter file")
     p.add_argument("--scenarios", type=Path, default=None, help="folder with S1-S4 and grid.yaml")
+    p.add_argument(
+        "--campaign",
+        type=Path,
+        default=None,
+        help="folder with calibration.yaml, validation.yaml, test.yaml (default: config/campaign)",
+    )
+    p.add_argument(
+        "--simulate-only",
+        action="store_true",
+        help="simulate the campaign's runs into OUT/runs and stop",
+    )
     p.add_argument("--fresh", action="store_true", help="simulate every run again")
     p.add_argument("--quick", action="store_true", help="a tiny campaign (smoke test, ~1 min)")
     p.add_argument(
@@ -59,7 +71,12 @@ def run(args: argparse.Namespace) -> int:
 
     workflow.ensure_ament_prefix()
     from wr_force_monitor.errors import InputDataError
-    from wr_force_monitor.evaluation.campaign import simulated_campaign, simulator_available
+    from wr_force_monitor.evaluation.campaign import (
+        ROLES,
+        ensure_runs,
+        simulated_campaign,
+        simulator_available,
+    )
     from wr_force_monitor.evaluation.demo import recording_demo, run_campaign
 
     params_path = args.params or _default_path("config", "ita_tram.yaml")
@@ -79,11 +96,25 @@ def run(args: argparse.Namespace) -> int:
     specs = simulated_campaign(
         scenario_dir,
         params_path,
+        campaign_dir=args.campaign or _default_path("config", "campaign"),
         quick=args.quick,
         progress=not args.no_progress and args.jobs == 1,
     )
     if args.jobs < 1:
         raise InputDataError(f"--jobs = {args.jobs} must be >= 1")
+    if args.simulate_only:
+        paths = ensure_runs(
+            specs,
+            args.out / "runs",
+            fresh=args.fresh,
+            progress=not args.no_progress,
+            jobs=args.jobs,
+        )
+        for role in ROLES:
+            names = [s.name for s in specs if s.role == role]
+            print(f"{role}: {len(names)} run(s) in {args.out / 'runs'}: {', '.join(names)}")
+        print(f"{len(paths)} recording(s) ready")
+        return 0
     outcome = run_campaign(
         specs,
         params_path,
@@ -92,7 +123,7 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
         jobs=args.jobs,
     )
-    print(f"\ndemo finished: coefficients chosen on held-out runs: {outcome.chosen}")
+    print(f"\ndemo finished: coefficients chosen on validation runs: {outcome.chosen}")
     print(f"  calibrated parameters: {outcome.calibrated}")
     print(f"  metrics (JSON):        {outcome.evaluation_json}")
     print(f"  report:                {outcome.report}")

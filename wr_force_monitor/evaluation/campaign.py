@@ -1,20 +1,20 @@
-"""The demo's runs: the calibration grid, the paper's S1-S4 and held-out runs, simulated once.
+"""The demo's runs: calibration, validation and test runs, simulated once.
 
-A :class:`RunSpec` names a run, its role (``grid`` runs are calibrated on,
-``paper`` and ``held_out`` runs are only evaluated), the category it tests
-and a fingerprint of everything that determines its recording (scenario
-text, vehicle file, model version). :func:`ensure_runs` simulates a run only
-when ``runs/<name>.mcap`` is missing or its stored fingerprint differs.
+A :class:`RunSpec` names a run, its role (``calibration`` runs are fitted on,
+``validation`` runs choose models and bases, ``test`` runs give the final
+figures and nothing else), its condition class (evaluation/conditions.py) and
+a fingerprint of everything that determines its recording (scenario text,
+the reference model's vehicle blocks, the reference model's source files and
+versions). :func:`ensure_runs` simulates a run only when ``runs/<name>.mcap``
+is missing or its stored fingerprint differs.
 
-Held-out runs (never used for calibration) probe robustness: sensor noise
-and bias, track irregularities, and speed, radius, cant or friction outside
-the calibration grid. They are derived from the paper's scenario files by
-changing only the keys named in :data:`HELD_OUT`.
+The runs come from the campaign files ``config/campaign/{calibration,
+validation,test}.yaml`` (evaluation/campaign_files.py, docs/evaluation.md);
+``demo --quick`` uses a tiny built-in campaign of the same three roles.
 """
 
 from __future__ import annotations
 
-import copy
 import functools
 import hashlib
 import os
@@ -26,18 +26,19 @@ from typing import Any
 import yaml
 
 from wr_force_monitor.errors import InputDataError
+from wr_force_monitor.evaluation.campaign_files import CAMPAIGN_ROLES, merge, read_campaign
 
-ROLES = ("grid", "paper", "held_out")
+#: calibration: fitted on; validation: choices; test: the final figures only.
+ROLES = CAMPAIGN_ROLES
 
 
 @dataclass(frozen=True)
 class RunSpec:
     name: str
     role: str  # one of ROLES
-    category: str  # what the run tests ("calibration grid", "sensor noise + bias", ...)
+    condition: str  # key of conditions.CONDITIONS
     fingerprint: str  # sha256 of what determines the recording
     make: Callable[[Path], object]  # writes the recording to the given path (result unused)
-    noisy: bool = False  # sensor noise on (the goals are judged on such held-out runs)
 
 
 def fingerprint(*texts: str) -> str:
@@ -123,91 +124,35 @@ def ensure_runs(
 # -- the reference model's scenarios ---------------------------------------------------
 
 
-#: Held-out runs: (name, base scenario file, category, noisy, changes to its YAML mapping).
-HELD_OUT: tuple[tuple[str, str, str, bool, dict[str, Any]], ...] = (
-    (
-        "HO_clean",
-        "S3",
-        "inside the grid range, noise-free",
-        False,
-        {"speed_kmh": 20, "track": {"radius_m": 150, "cant_mm": 30}},
-    ),
-    (
-        "HO_noise",
-        "S3",
-        "inside the grid range, sensor noise",
-        True,
-        {"speed_kmh": 20, "track": {"radius_m": 150, "cant_mm": 30}, "sensors": {"noise": True}},
-    ),
-    (
-        "HO_noise_bias",
-        "S1",
-        "sensor noise + bias",
-        True,
-        {
-            "speed_kmh": 22,
-            "track": {"radius_m": 260, "cant_mm": 45},
-            "sensors": {
-                "noise": True,
-                "accelerometer": {"noise_std": 0.02, "bias": 0.05, "quantum": 0.0},
-                "displacement": {"noise_std": 2.0e-5, "bias": 5.0e-5, "quantum": 1.0e-5},
-            },
-        },
-    ),
-    (
-        "HO_irregular",
-        "S4",
-        "track irregularities (low) + sensor noise",
-        True,
-        {
-            "speed_kmh": 20,
-            "track": {"radius_m": 120},
-            "irregularities": {"level": "low", "seed": 3},
-            "sensors": {"noise": True},
-        },
-    ),
-    ("OUT_speed", "S3", "speed outside the grid (32 km/h)", False, {"speed_kmh": 32}),
-    (
-        "OUT_radius",
-        "S3",
-        "radius outside the grid (500 m)",
-        False,
-        {"speed_kmh": 25, "track": {"radius_m": 500, "cant_mm": 20}},
-    ),
-    (
-        "OUT_cant",
-        "S1",
-        "cant outside the grid (130 mm, cant excess)",
-        False,
-        {"speed_kmh": 20, "track": {"radius_m": 240, "cant_mm": 130}},
-    ),
-    ("OUT_friction", "S4", "friction outside the grid (0.20)", False, {"friction": 0.2}),
-)
-
-#: The tiny campaign of ``demo --quick``: short track, few runs (a smoke test of the pipeline).
+#: The tiny campaign of ``demo --quick``: short track, one run of each role but calibration
+#: (a smoke test of the pipeline, not a measurement).
 QUICK_TRACK = {"lead_in_m": 5.0, "transition_m": 10.0, "arc_m": 15.0, "run_out_m": 5.0}
-QUICK_GRID: tuple[tuple[str, float, float, float], ...] = (
+QUICK_CALIBRATION: tuple[tuple[str, float, float, float], ...] = (
     ("Q_R89_V20_h0", 20.0, 89.0, 0.0),
     ("Q_R300_V25_h52", 25.0, 300.0, 52.0),
     ("Q_R240_V15_h30", 15.0, 240.0, 30.0),
 )
-QUICK_HELD_OUT: tuple[str, str, str, bool, dict[str, Any]] = (
-    "HO_noise",
-    "S3",
-    "inside the grid range, sensor noise",
-    True,
-    {"speed_kmh": 20, "track": {"radius_m": 150, "cant_mm": 30}, "sensors": {"noise": True}},
+#: (name, role, condition, base scenario, changes)
+QUICK_RUNS: tuple[tuple[str, str, str, str, dict[str, Any]], ...] = (
+    (
+        "QV_smooth_R150_V20_h30",
+        "validation",
+        "smooth",
+        "S3",
+        {"speed_kmh": 20, "track": {"radius_m": 150, "cant_mm": 30}, "sensors": {"noise": True}},
+    ),
+    (
+        "QT_smooth_R130_V22_h20_R",
+        "test",
+        "smooth",
+        "S3",
+        {
+            "speed_kmh": 22,
+            "track": {"radius_m": 130, "cant_mm": 20, "hand": "right"},
+            "sensors": {"noise": True, "seed": 5},
+        },
+    ),
 )
-
-
-def _merge(base: dict[str, Any], changes: dict[str, Any]) -> dict[str, Any]:
-    out = copy.deepcopy(base)
-    for k, v in changes.items():
-        if isinstance(v, dict) and isinstance(out.get(k), dict):
-            out[k] = _merge(out[k], v)
-        else:
-            out[k] = copy.deepcopy(v)
-    return out
 
 
 def reference_vehicle_text(vehicle_path: Path) -> str:
@@ -228,6 +173,25 @@ def reference_vehicle_text(vehicle_path: Path) -> str:
     return yaml.safe_dump(relevant, sort_keys=True)
 
 
+@functools.cache
+def model_source_sha256() -> str:
+    """sha256 over the reference model's source and data files (wr_force_monitor/sim/).
+
+    Part of every run's fingerprint: a change of the model re-simulates the
+    runs instead of reusing recordings of an older model.
+    """
+    import wr_force_monitor.sim as sim_pkg
+
+    root = Path(sim_pkg.__file__).resolve().parent
+    h = hashlib.sha256()
+    for f in sorted(root.rglob("*")):
+        if f.is_file() and f.suffix in (".py", ".yaml", ".csv", ".json", ".txt"):
+            h.update(f.relative_to(root).as_posix().encode("utf-8"))
+            h.update(b"\0")
+            h.update(f.read_bytes())
+    return h.hexdigest()
+
+
 def simulator_available() -> bool:
     try:
         import wr_force_monitor.sim.runner
@@ -240,23 +204,21 @@ def simulator_available() -> bool:
 def _sim_spec(
     scenario: Any,
     role: str,
-    category: str,
-    noisy: bool,
+    condition: str,
     vehicle_path: Path,
     vehicle_text: str,
     progress: bool,
 ) -> RunSpec:
     from wr_force_monitor.sim.runner import simulate, versions
 
-    version = repr(sorted(versions().items()))
+    version = repr(sorted(versions().items())) + model_source_sha256()
     make = functools.partial(simulate, scenario, vehicle_path, progress=progress)
     return RunSpec(
         name=scenario.name,
         role=role,
-        category=category,
+        condition=condition,
         fingerprint=fingerprint(scenario.text, vehicle_text, version),
         make=make,
-        noisy=noisy,
     )
 
 
@@ -266,59 +228,70 @@ def _scenario_from(data: dict[str, Any], source: str) -> Any:
     return parse_scenario(data, source, yaml.safe_dump(data, sort_keys=False))
 
 
-def simulated_campaign(
-    scenario_dir: Path, vehicle_path: Path, *, quick: bool = False, progress: bool = True
-) -> list[RunSpec]:
-    """RunSpecs of the reference model: grid.yaml (or a built-in grid), S1-S4, held-out runs."""
-    from wr_force_monitor.sim.scenario import expand_grid, load_scenario
-
-    vehicle_text = reference_vehicle_text(vehicle_path)
+def _quick_campaign(scenario_dir: Path) -> list[tuple[Any, str, str]]:
     paper: dict[str, dict[str, Any]] = {}
-    for name in ("S1", "S2", "S3", "S4"):
+    for name in ("S1", "S3"):
         f = scenario_dir / f"{name}.yaml"
         if not f.exists():
-            raise InputDataError(f"scenario file {f} is missing (the demo needs S1-S4)")
+            raise InputDataError(f"scenario file {f} is missing (demo --quick starts from it)")
         paper[name] = yaml.safe_load(f.read_text(encoding="utf-8"))
-    specs: list[RunSpec] = []
-
-    def add(sc: Any, role: str, category: str, noisy: bool = False) -> None:
-        specs.append(_sim_spec(sc, role, category, noisy, vehicle_path, vehicle_text, progress))
-
-    if quick:
-        for name, v, r, h in QUICK_GRID:
-            data = _merge(
-                paper["S1"],
-                {
-                    "name": name,
-                    "speed_kmh": v,
-                    "track": {**QUICK_TRACK, "radius_m": r, "cant_mm": h},
-                },
-            )
-            add(_scenario_from(data, f"demo --quick ({name})"), "grid", "calibration grid")
-        name, base, category, noisy, changes = QUICK_HELD_OUT
-        data = _merge(
-            paper[base],
-            {**changes, "name": name, "track": {**changes.get("track", {}), **QUICK_TRACK}},
+    out: list[tuple[Any, str, str]] = []
+    for name, v, r, h in QUICK_CALIBRATION:
+        data = merge(
+            paper["S1"],
+            {"name": name, "speed_kmh": v, "track": {**QUICK_TRACK, "radius_m": r, "cant_mm": h}},
         )
-        add(_scenario_from(data, f"demo --quick ({name})"), "held_out", category, noisy)
-        return specs
-    grid_file = scenario_dir / "grid.yaml"
-    if grid_file.exists():
-        for sc in expand_grid(grid_file):
-            add(sc, "grid", "calibration grid")
+        out.append(
+            (_scenario_from(data, f"demo --quick ({name})"), "calibration", "calibration_grid")
+        )
+    for name, role, condition, base, changes in QUICK_RUNS:
+        data = merge(paper[base], {**changes, "name": name})
+        data["track"] = {**data["track"], **QUICK_TRACK}
+        out.append((_scenario_from(data, f"demo --quick ({name})"), role, condition))
+    return out
+
+
+def campaign_scenarios(campaign_dir: Path, scenario_dir: Path) -> list[tuple[Any, str, str]]:
+    """(scenario, role, condition) of every run of a campaign folder, grids expanded.
+
+    Every scenario problem of every run is reported at once (ConfigError).
+    """
+    from wr_force_monitor.errors import ConfigError
+    from wr_force_monitor.sim.scenario import expand_grid
+
+    files = read_campaign(campaign_dir, scenario_dir)
+    out: list[tuple[Any, str, str]] = []
+    problems: list[str] = []
+    for role in ROLES:
+        f = files[role]
+        for grid in f.grids:
+            out.extend((sc, role, "calibration_grid") for sc in expand_grid(grid))
+        for run in f.runs:
+            try:
+                out.append((_scenario_from(run.data, run.source), role, run.condition))
+            except ConfigError as exc:
+                problems.append(str(exc))
+    if problems:
+        raise ConfigError("\n".join(problems))
+    return out
+
+
+def simulated_campaign(
+    scenario_dir: Path,
+    vehicle_path: Path,
+    *,
+    campaign_dir: Path | None = None,
+    quick: bool = False,
+    progress: bool = True,
+) -> list[RunSpec]:
+    """RunSpecs of the reference model: the campaign folder's runs (or the quick campaign)."""
+    vehicle_text = reference_vehicle_text(vehicle_path)
+    if quick:
+        runs = _quick_campaign(scenario_dir)
     else:
-        for r, hs in ((89.0, (0.0,)), (240.0, (0.0, 40.0)), (300.0, (0.0, 52.0))):
-            for v in (15.0, 20.0, 25.0):
-                for h in hs:
-                    name = f"G_R{r:g}_V{v:g}_h{h:g}"
-                    data = _merge(
-                        paper["S1"],
-                        {"name": name, "speed_kmh": v, "track": {"radius_m": r, "cant_mm": h}},
-                    )
-                    add(_scenario_from(data, f"built-in grid ({name})"), "grid", "calibration grid")
-    for name in ("S1", "S2", "S3", "S4"):
-        add(load_scenario(scenario_dir / f"{name}.yaml"), "paper", "paper scenario (Table 2)")
-    for name, base, category, noisy, changes in HELD_OUT:
-        data = _merge(paper[base], {**changes, "name": name})
-        add(_scenario_from(data, f"held-out ({name})"), "held_out", category, noisy)
-    return specs
+        folder = campaign_dir if campaign_dir is not None else scenario_dir.parent / "campaign"
+        runs = campaign_scenarios(folder, scenario_dir)
+    return [
+        _sim_spec(sc, role, condition, vehicle_path, vehicle_text, progress)
+        for sc, role, condition in runs
+    ]

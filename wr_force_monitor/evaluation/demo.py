@@ -1,4 +1,4 @@
-"""The demo: simulate, calibrate on the grid, evaluate S1-S4 and held-out runs, report.
+"""The demo: simulate, calibrate, choose on validation runs, judge the test runs, report.
 
 :func:`run_campaign` does the work on any list of :class:`~.campaign.RunSpec`
 (the reference model's, or fakes in tests); :func:`recording_demo` is what the
@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -48,10 +48,8 @@ from wr_force_monitor.evaluation.tables import format_tables
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 DEMO_RECORDING = PACKAGE_DIR / "data" / "demo_curve.mcap"
 
-#: The paper's approach; another candidate replaces it only if it scores higher on held-out runs.
+#: The paper's approach; another candidate replaces it only if it scores higher on validation runs.
 BASELINE = "paper, global"
-#: EN 14363 / UIC 518 evaluation low-pass [Hz] for the second view of the noisy runs.
-LOWPASS_HZ = 20.0
 #: Name suffix of the candidates with the extended correction bases.
 EXTENDED_SUFFIX = ", rich bases"
 
@@ -97,14 +95,21 @@ def run_campaign(
     log: Callable[[str], None] = print,
     jobs: int = 1,
 ) -> DemoOutcome:
-    """Simulate (or reuse), calibrate on the grid runs, choose, evaluate the others, write files."""
-    grid = [s for s in specs if s.role == "grid"]
-    others = [s for s in specs if s.role != "grid"]
-    held = [s for s in specs if s.role == "held_out"]
-    if not grid:
-        raise InputDataError("the demo campaign has no calibration (grid) runs")
-    if not held:
-        raise InputDataError("the demo campaign has no held-out runs to judge the calibration on")
+    """Simulate (or reuse), calibrate, choose on the validation runs, judge the test runs.
+
+    Calibration runs are fitted on; validation runs choose the candidate
+    written to ``calibrated.yaml``; test runs are evaluated with that file only
+    (docs/evaluation.md, "The campaign").
+    """
+    cal = [s for s in specs if s.role == "calibration"]
+    val = [s for s in specs if s.role == "validation"]
+    test = [s for s in specs if s.role == "test"]
+    if not cal:
+        raise InputDataError("the demo campaign has no calibration runs")
+    if not val:
+        raise InputDataError("the demo campaign has no validation runs to choose the model on")
+    if not test:
+        raise InputDataError("the demo campaign has no test runs to judge the result on")
     paths = ensure_runs(specs, out_dir / "runs", fresh=fresh, progress=progress, log=log, jobs=jobs)
     base = load_params(params_path)
     runs: dict[str, RunData] = {}
@@ -116,24 +121,24 @@ def run_campaign(
         text.append(s)
         log(s)
 
-    grid_runs = [runs[s.name] for s in grid]
-    result = calibrate(grid_runs, base, per_wheelset=True, distribution_model="paper")
-    say(f"calibrated on {len(grid)} grid run(s) (correction bases of {params_path.name})")
+    cal_runs = [runs[s.name] for s in cal]
+    result = calibrate(cal_runs, base, per_wheelset=True, distribution_model="paper")
+    say(f"calibrated on {len(cal)} calibration run(s) (correction bases of {params_path.name})")
     say(fit_table(result))
     say()
     extended = calibrate(
-        grid_runs,
+        cal_runs,
         with_correction_basis(base, EXTENDED_LATERAL_BASIS, EXTENDED_VERTICAL_BASIS),
         per_wheelset=True,
         distribution_model="paper",
     )
     pool = {**candidates(result), **candidates(extended, EXTENDED_SUFFIX)}
-    held_runs = [runs[s.name] for s in held]
+    val_runs = [runs[s.name] for s in val]
     scores: dict[str, tuple[float, float, float]] = {}
-    held_evals: dict[str, list[RunEvaluation]] = {}
+    val_evals: dict[str, list[RunEvaluation]] = {}
     for name, p in _progress(list(pool.items()), "compare", progress):
-        evs = [evaluate_run(r, p) for r in held_runs]
-        held_evals[name] = evs
+        evs = [evaluate_run(r, p) for r in val_runs]
+        val_evals[name] = evs
         scores[name] = (
             score(evs),
             min(worst(e, ("Y_outer", "Y_inner"), "curve") for e in evs),
@@ -146,45 +151,32 @@ def run_campaign(
     params = pool[chosen]
     say(candidate_table(scores, chosen))
     say()
+    conditions = {s.name: s.condition for s in specs}
+    say("Validation runs, chosen candidate (worst wheelset, corrected):")
+    say(robustness_table(val_evals[chosen], conditions, None))
+    say()
     calibrated = out_dir / "calibrated.yaml"
     header = "\n".join(
         [
             "# Written by `wr-force-monitor demo` (docs/evaluation.md).",
-            f"# Calibrated on: {', '.join(s.name for s in grid)}",
-            f"# Chosen on held-out runs ({', '.join(s.name for s in held)}): {chosen}",
+            f"# Calibrated on: {', '.join(s.name for s in cal)}",
+            f"# Chosen on validation runs ({', '.join(s.name for s in val)}): {chosen}",
         ]
     )
     calibrated.write_text(params_to_yaml(params, original_mapping(params_path), header=header))
     final = load_params(calibrated)  # what the node and replay will read
     evals: list[RunEvaluation] = []
-    for spec in _progress(others, "evaluate", progress):
+    for spec in _progress(test, "evaluate", progress):
         evals.append(evaluate_run(runs[spec.name], final))
     say(format_tables(evals))
     say()
-    categories = {s.name: s.category for s in specs}
-    held_names = {s.name for s in held}
-    noisy_names = {s.name for s in held if s.noisy}
-    baseline_run = next((s.name for s in held if not s.noisy and "inside" in s.category), None)
-    held_evals_final = [e for e in evals if e.name in held_names]
-    # the same noisy runs once more, reference and estimate low-passed at 20 Hz (EN 14363)
-    filtered = [
-        replace(evaluate_run(runs[e.name], final, lowpass_hz=LOWPASS_HZ), name=f"{e.name}@20Hz")
-        for e in held_evals_final
-        if e.name in noisy_names
-    ]
-    for e in filtered:
-        categories[e.name] = categories[e.name.split("@")[0]] + ", 20 Hz low-pass"
-    robust = robustness_table(held_evals_final + filtered, categories, baseline_run)
-    say("Robustness (held-out runs, never used for calibration):")
+    robust = robustness_table(evals, conditions, None)
+    say("Test runs (used for nothing but these figures; worst wheelset, corrected):")
     say(robust)
     say()
-    noisy = [e for e in evals if e.name in noisy_names]
-    goals_text, met, total = goals_table(noisy)
-    goals_lp, met_lp, total_lp = goals_table(filtered)
-    goals_text += f"\n  {met} of {total} goal checks met on the raw signals (paper Eq. 37 as is)"
-    goals_text += "\n\n  the same after a 20 Hz low-pass of reference and estimate (EN 14363):\n"
-    goals_text += goals_lp + f"\n  {met_lp} of {total_lp} goal checks met"
-    say("Goals (corrected, held-out runs with sensor noise on, worst wheelset):")
+    goals_text, met, total = goals_table(evals, conditions)
+    goals_text += f"\n  {met} of {total} goal checks met (paper Eq. 37, raw signals)"
+    say("Goals per test run (corrected, worst wheelset, the goals of the run's condition class):")
     say(goals_text)
     say()
     json_path = out_dir / "evaluation.json"
@@ -193,10 +185,11 @@ def run_campaign(
         ReportSection("Calibration fits (correction bases of the base file)", fit_table(result)),
         ReportSection("Calibration fits (rich correction bases)", fit_table(extended)),
         ReportSection(
-            "Paper family vs. creep model, global vs. per-wheelset, paper vs. rich bases",
+            "Paper family vs. creep model, global vs. per-wheelset, paper vs. rich bases "
+            "(validation runs)",
             candidate_table(scores, chosen),
         ),
-        ReportSection("Robustness", robust),
+        ReportSection("Test runs", robust),
         ReportSection("Goals", goals_text),
     ]
     report = write_report(
@@ -206,8 +199,9 @@ def run_campaign(
         title="wr-force-monitor demo: estimated vs. reference contact forces",
         sections=sections,
         intro=(
-            f"Calibrated on {len(grid)} grid runs of the reference model; evaluated on the paper's "
-            f"scenarios and {len(held)} held-out runs. Coefficients chosen: {chosen}."
+            f"Calibrated on {len(cal)} calibration runs of the reference model; model chosen on "
+            f"{len(val)} validation runs ({chosen}); every figure below is from the {len(test)} "
+            "test runs, which took part in no choice."
         ),
     )
     say(f"wrote {calibrated}")

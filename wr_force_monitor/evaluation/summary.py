@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 
 from wr_force_monitor.core.estimator import WheelsetEstimate
 from wr_force_monitor.core.safety import CRITERIA
 from wr_force_monitor.evaluation.compare import RunEvaluation
+from wr_force_monitor.evaluation.conditions import CONDITIONS, Goal, goals_of
 
 LEVEL_NAMES = ("OK", "WARN", "ERROR", "STALE")
 
@@ -40,9 +40,9 @@ def score(evaluations: Sequence[RunEvaluation]) -> float:
 
 
 def candidate_table(scores: Mapping[str, tuple[float, float, float]], chosen: str) -> str:
-    """name -> (score, worst Y curve, worst H total) on the held-out runs."""
+    """name -> (score, worst Y curve, worst H total) on the validation runs."""
     lines = [
-        "distribution model / coefficient scope, judged on held-out runs only:",
+        "distribution model / coefficient scope, judged on validation runs only:",
         f"  {'candidate':<34} {'mean Y agreement [%]':>21} {'worst Y curve [%]':>18} "
         f"{'worst H total [%]':>18}",
     ]
@@ -52,55 +52,55 @@ def candidate_table(scores: Mapping[str, tuple[float, float, float]], chosen: st
     return "\n".join(lines)
 
 
-@dataclass(frozen=True)
-class Goal:
-    quantity_group: str
-    quantities: tuple[str, ...]
-    section: str
-    threshold_pct: float
+def _cell(ev: RunEvaluation, goal: Goal) -> tuple[float, float, bool]:
+    """(worst agreement, that wheelset-quantity's RMSE [N], met) of one goal on one run."""
+    worst_v, worst_rmse = math.inf, math.nan
+    for w in ev.metrics["corrected"]:
+        for q in goal.quantities:
+            m = ev.metrics["corrected"][w][q][goal.section]
+            if math.isfinite(m.agreement_pct) and m.agreement_pct < worst_v:
+                worst_v, worst_rmse = m.agreement_pct, m.rmse_n
+    if not math.isfinite(worst_v):
+        return math.nan, math.nan, False
+    return worst_v, worst_rmse, worst_v >= goal.threshold_pct
 
 
-#: The issue's goals: corrected, runs not used for calibration, sensor noise on, every wheelset.
-GOALS: tuple[Goal, ...] = (
-    Goal("H total", ("H",), "total", 99.8),
-    Goal("Q total", ("Q_outer", "Q_inner"), "total", 99.5),
-    Goal("Y total", ("Y_outer", "Y_inner"), "total", 97.0),
-    Goal("Y curve", ("Y_outer", "Y_inner"), "curve", 95.0),
-    Goal("H curve", ("H",), "curve", 95.0),
-    Goal("Q curve", ("Q_outer", "Q_inner"), "curve", 95.0),
-)
-
-
-def goals_table(evaluations: Sequence[RunEvaluation]) -> tuple[str, int, int]:
-    """Worst wheelset per goal and run; returns (text, met, total)."""
-    head = "  ".join(
-        f"{g.quantity_group + ' >= ' + format(g.threshold_pct, 'g'):>16}" for g in GOALS
-    )
-    lines = [f"  {'run':<20} {head}"]
+def goals_table(
+    evaluations: Sequence[RunEvaluation], conditions: Mapping[str, str]
+) -> tuple[str, int, int]:
+    """Per run with a goal set: worst wheelset per goal, RMSE beside; (text, met, total)."""
+    lines = [f"  {'run':<34} {'class':<15} goals: worst agreement % (RMSE kN) met/MISS"]
     met = total = 0
     for ev in evaluations:
+        cond = conditions.get(ev.name, "")
+        goals = goals_of(cond) if cond in CONDITIONS else ()
+        if not goals:
+            continue
         cells = []
-        for g in GOALS:
-            v = worst(ev, g.quantities, g.section)
-            ok = math.isfinite(v) and v >= g.threshold_pct
+        for g in goals:
+            v, rmse, ok = _cell(ev, g)
             met += ok
             total += 1
-            cells.append(f"{v:>10.2f} {'met ' if ok else 'MISS'}")
-        lines.append(f"  {ev.name:<20} " + "  ".join(f"{c:>16}" for c in cells))
+            cells.append(
+                f"{g.label} >= {g.threshold_pct:g}: {v:6.2f} ({rmse / 1e3:.2f}) "
+                f"{'met' if ok else 'MISS'}"
+            )
+        lines.append(f"  {ev.name:<34} {cond:<15} " + " | ".join(cells))
     return "\n".join(lines), met, total
 
 
 def robustness_table(
     evaluations: Sequence[RunEvaluation], categories: Mapping[str, str], baseline: str | None
 ) -> str:
-    """Worst-wheelset corrected agreement per run, and the change against a baseline run."""
+    """Worst-wheelset corrected agreement per run (its condition class beside it), and the
+    change against a baseline run."""
     groups = (("H", ("H",)), ("Q", ("Q_outer", "Q_inner")), ("Y", ("Y_outer", "Y_inner")))
     base = {e.name: e for e in evaluations}.get(baseline or "")
     cols = "".join(f"{g + ' ' + s:>12}" for g, _ in groups for s in ("curve", "total"))
     lines = [
         "worst wheelset, corrected, agreement [%]"
         + (f"; (change vs. {baseline} in points)" if base else ""),
-        f"  {'run':<20} {'what it tests':<58}{cols}",
+        f"  {'run':<34} {'class':<15}{cols}",
     ]
     for ev in evaluations:
         cells = []
@@ -112,7 +112,7 @@ def robustness_table(
                 else:
                     cells.append(f"{v:12.2f}")
         lines.append(
-            f"  {ev.name:<20} {categories.get(ev.name, ''):<58}"
+            f"  {ev.name:<34} {categories.get(ev.name, ''):<15}"
             + "".join(f"{c:>12}" for c in cells)
         )
     return "\n".join(lines)

@@ -311,7 +311,7 @@ class CriterionScore:
         return count / self.quiet_km if self.quiet_km > 0 else math.nan
 
 
-def score(runs: Sequence[RunAlarms]) -> list[CriterionScore]:
+def criterion_scores(runs: Sequence[RunAlarms]) -> list[CriterionScore]:
     out = []
     for gname, cols in CRITERION_GROUPS.items():
         cs = set(cols)

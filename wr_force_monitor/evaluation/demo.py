@@ -21,6 +21,14 @@ from wr_force_monitor.config.params import (
     params_to_yaml,
 )
 from wr_force_monitor.errors import InputDataError
+from wr_force_monitor.evaluation.alarm_plots import plot_alarm_timeline
+from wr_force_monitor.evaluation.alarms import (
+    RunAlarms,
+    criterion_scores,
+    run_table,
+    score_table,
+    validate_run,
+)
 from wr_force_monitor.evaluation.calibration import (
     EXTENDED_LATERAL_BASIS,
     EXTENDED_VERTICAL_BASIS,
@@ -33,7 +41,9 @@ from wr_force_monitor.evaluation.calibration import (
 )
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs
 from wr_force_monitor.evaluation.compare import RunEvaluation, evaluate_run, write_json
-from wr_force_monitor.evaluation.report import ReportSection, write_report
+from wr_force_monitor.evaluation.plots import compact_figures
+from wr_force_monitor.evaluation.report import ReportSection, img_tag, write_report
+from wr_force_monitor.evaluation.run_assessment import assess_evaluation, assessment_table
 from wr_force_monitor.evaluation.runs import RunData, load_mcap_run
 from wr_force_monitor.evaluation.summary import (
     candidate_table,
@@ -44,6 +54,7 @@ from wr_force_monitor.evaluation.summary import (
     worst,
 )
 from wr_force_monitor.evaluation.tables import format_tables
+from wr_force_monitor.evaluation.verdict import verdict_table
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
 DEMO_RECORDING = PACKAGE_DIR / "data" / "demo_curve.mcap"
@@ -83,6 +94,21 @@ def candidates(result: CalibrationResult, suffix: str = "") -> dict[str, Monitor
         if creep_ok:
             out[f"creep, per-wheelset{suffix}"] = with_distribution_model(p, "creep")
     return out
+
+
+def run_alarms(ev: RunEvaluation, params: MonitorParams) -> RunAlarms:
+    """The alarm validation of an evaluated run (its estimates and truth)."""
+    return validate_run(
+        ev.name,
+        {w: c.raw for w, c in ev.wheelsets.items()},
+        {w: c.truth for w, c in ev.wheelsets.items()},
+        params,
+        ev.scenario,
+    )
+
+
+def alarm_report(runs: Sequence[RunAlarms]) -> str:
+    return score_table(criterion_scores(runs), runs) + "\n\nper run:\n" + run_table(runs)
 
 
 def run_campaign(
@@ -179,8 +205,34 @@ def run_campaign(
     say("Goals per test run (corrected, worst wheelset, the goals of the run's condition class):")
     say(goals_text)
     say()
+    alarms = {ev.name: run_alarms(ev, final) for ev in _progress(evals, "alarms", progress)}
+    verdict, v_met, v_judged = verdict_table(evals, conditions, alarms)
+    say("Verdict (the issue's goals per condition class, test runs only):")
+    say(verdict)
+    say()
+    alarm_text = alarm_report(list(alarms.values()))
+    say("Alarm validation (test runs): truth episodes by the onboard logic vs. published levels")
+    say(alarm_text)
+    say()
+    val_alarms = [run_alarms(ev, params) for ev in val_evals[chosen]]
+    say("Alarm validation (validation runs, chosen candidate):")
+    say(score_table(criterion_scores(val_alarms), val_alarms))
+    say()
     json_path = out_dir / "evaluation.json"
     write_json(evals, json_path)
+    figures_dir = out_dir / "figures"
+    run_sections: dict[str, list[ReportSection]] = {}
+    for ev in _progress(evals, "assess", progress):
+        ra = alarms[ev.name]
+        png = plot_alarm_timeline(ra, figures_dir / f"{ev.name}_alarms.png")
+        run_sections[ev.name] = [
+            ReportSection("EN 14363 assessment", assessment_table(assess_evaluation(ev, final))),
+            ReportSection(
+                "Alarms: truth vs. published",
+                run_table([ra]),
+                img_tag(png) if png is not None else "<p>no alarm in the truth nor published</p>",
+            ),
+        ]
     sections = [
         ReportSection("Calibration fits (correction bases of the base file)", fit_table(result)),
         ReportSection("Calibration fits (rich correction bases)", fit_table(extended)),
@@ -190,7 +242,8 @@ def run_campaign(
             candidate_table(scores, chosen),
         ),
         ReportSection("Test runs", robust),
-        ReportSection("Goals", goals_text),
+        ReportSection("Goals per test run", goals_text),
+        ReportSection("Alarm validation (test runs)", alarm_text),
     ]
     report = write_report(
         out_dir,
@@ -202,6 +255,12 @@ def run_campaign(
             f"Calibrated on {len(cal)} calibration runs of the reference model; model chosen on "
             f"{len(val)} validation runs ({chosen}); every figure below is from the {len(test)} "
             "test runs, which took part in no choice."
+        ),
+        figures=compact_figures,
+        run_sections=run_sections,
+        run_labels={s.name: f"test, {s.condition}" for s in test},
+        verdict=ReportSection(
+            f"Verdict: {v_met} of {v_judged} goals met (test runs, per condition class)", verdict
         ),
     )
     say(f"wrote {calibrated}")

@@ -181,6 +181,56 @@ def plot_error_histograms(ev: RunEvaluation) -> Figure:
     return fig
 
 
+#: The quantities of the compact figure (the demo's report: one figure per run).
+COMPACT_QUANTITIES: tuple[str, ...] = ("H", "Q_outer", "Y_outer", "Y_inner")
+
+
+def worst_wheelset(ev: RunEvaluation) -> str:
+    """The wheelset with the lowest corrected Y agreement over the whole run (the first if none)."""
+    tree = ev.metrics["corrected"]
+    best, who = math.inf, next(iter(ev.wheelsets))
+    for wid in tree:
+        for q in ("Y_outer", "Y_inner"):
+            a = tree[wid][q]["total"].agreement_pct
+            if math.isfinite(a) and a < best:
+                best, who = a, wid
+    return who
+
+
+def plot_compact(ev: RunEvaluation) -> Figure:
+    """Truth vs. corrected estimate of H, Q outer, Y outer, Y inner of the worst wheelset."""
+    wid = worst_wheelset(ev)
+    c = ev.wheelsets[wid]
+    fig = _new_figure(2, row_height=1.9)
+    axes = fig.subplots(2, 2, sharex=True, squeeze=False).ravel()
+    x = c.chainage_m
+    for ax, q in zip(axes, COMPACT_QUANTITIES, strict=True):
+        shade_sections(ax, x, c.section)
+        ax.plot(x, c.reference[q] / 1e3, color=COLOURS["truth"], lw=1.2, label="reference")
+        ax.plot(
+            x, c.estimate["corrected"][q] / 1e3, color=COLOURS["corrected"], lw=0.8,
+            label="estimate, corrected",
+        )  # fmt: skip
+        m = ev.metrics["corrected"][wid][q]["total"]
+        ax.set_title(
+            f"{LABELS[q]}: {m.agreement_pct:.2f} %, RMSE {m.rmse_n / 1e3:.2f} kN",
+            fontsize=8,
+            loc="left",
+        )
+        ax.tick_params(labelsize=7)
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=7, loc="best")
+    for ax in axes[2:]:
+        ax.set_xlabel("chainage [m] (shaded: transitions light, arc dark)", fontsize=8)
+    fig.suptitle(f"{ev.name}: worst wheelset {wid} (lowest Y agreement), total track", fontsize=10)
+    return fig
+
+
+def compact_figures(ev: RunEvaluation, params: MonitorParams, directory: Path) -> list[Path]:
+    """The one figure per run of the demo's report (keeps the report a file one can mail)."""
+    return [save(plot_compact(ev), directory / f"{ev.name}_worst.png")]
+
+
 def save(fig: Figure, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=DPI)

@@ -4,13 +4,14 @@ from __future__ import annotations
 
 import base64
 import html
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.evaluation.compare import RunEvaluation
 from wr_force_monitor.evaluation.plots import run_figures
+from wr_force_monitor.evaluation.run_conditions import run_conditions
 from wr_force_monitor.evaluation.tables import format_tables
 
 STYLE = """
@@ -28,7 +29,7 @@ class ReportSection:
     html_body: str = ""  # ... or ready HTML
 
 
-def _img(path: Path) -> str:
+def img_tag(path: Path) -> str:
     data = base64.b64encode(path.read_bytes()).decode("ascii")
     return f'<img alt="{html.escape(path.stem)}" src="data:image/png;base64,{data}">'
 
@@ -42,13 +43,29 @@ def write_report(
     sections: Sequence[ReportSection] = (),
     figure_runs: Sequence[str] | None = None,
     intro: str = "",
+    figures: Callable[[RunEvaluation, MonitorParams, Path], list[Path]] = run_figures,
+    run_sections: Mapping[str, Sequence[ReportSection]] | None = None,
+    run_labels: Mapping[str, str] | None = None,
+    verdict: ReportSection | None = None,
 ) -> Path:
-    """PNGs of the chosen runs (all by default) into ``directory`` and ``directory/report.html``."""
+    """PNGs of the chosen runs (all by default) into ``directory`` and ``directory/report.html``.
+
+    ``verdict`` opens the report, then ``sections``; each run's
+    heading names its conditions (speed, radius, cant, friction, irregularity
+    class, noise, rate: run_conditions.py) and ``run_labels`` (its role and
+    class, say); ``run_sections`` adds text per run (its EN 14363 assessment,
+    alarm figure) before ``figures`` (default: every figure of plots.run_figures).
+    """
     directory.mkdir(parents=True, exist_ok=True)
     parts = [
         "<!DOCTYPE html><html><head><meta charset='utf-8'>",
         f"<title>{html.escape(title)}</title><style>{STYLE}</style></head><body>",
         f"<h1>{html.escape(title)}</h1>",
+    ]
+    if verdict is not None:
+        parts.append(f"<h2>{html.escape(verdict.heading)}</h2>")
+        parts.append(f"<pre>{html.escape(verdict.text)}</pre>{verdict.html_body}")
+    parts += [
         f"<p>Parameters: {html.escape(params.source)}; distribution model "
         f"<b>{html.escape(params.estimator.distribution.model)}</b>.</p>",
     ]
@@ -69,12 +86,19 @@ def write_report(
     for ev in evaluations:
         if ev.name not in chosen:
             continue
-        parts.append(f"<h2>Run {html.escape(ev.name)}</h2>")
-        if ev.scenario:
-            desc = ", ".join(f"{k} = {v}" for k, v in sorted(ev.scenario.items()) if len(v) < 80)
-            parts.append(f"<p>{html.escape(desc)}</p>")
-        for png in run_figures(ev, params, directory / "figures"):
-            parts.append(_img(png))
+        cond = run_conditions(ev.scenario, params.vehicle.friction_coefficient)
+        label = (run_labels or {}).get(ev.name, "")
+        heading = f"Run {ev.name}" + (f" ({label})" if label else "")
+        if cond is not None:
+            heading += f": {cond.heading()}"
+        parts.append(f"<h2>{html.escape(heading)}</h2>")
+        for sec in (run_sections or {}).get(ev.name, ()):
+            parts.append(f"<h3>{html.escape(sec.heading)}</h3>")
+            if sec.text:
+                parts.append(f"<pre>{html.escape(sec.text)}</pre>")
+            parts.append(sec.html_body)
+        for png in figures(ev, params, directory / "figures"):
+            parts.append(img_tag(png))
     parts.append("</body></html>")
     out = directory / "report.html"
     out.write_text("\n".join(parts), encoding="utf-8")

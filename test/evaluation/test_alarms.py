@@ -218,3 +218,23 @@ def test_the_first_second_is_left_out(params: MonitorParams) -> None:
         "start", {WID: _estimate(f, t, params)}, {WID: _truth(f, t)}, params, _scenario(0.32)
     )
     assert run.quiet and not run.published_episodes
+
+
+def test_the_alarm_timeline_is_drawn_only_when_something_was_raised(
+    params: MonitorParams, tmp_path: Path
+) -> None:
+    from wr_force_monitor.evaluation.alarm_plots import plot_alarm_timeline
+
+    t = _times()
+    quiet = _forces(params, t.size)
+    run = validate_run(
+        "q", {WID: _estimate(quiet, t, params)}, {WID: _truth(quiet, t)}, params, _scenario(0.32)
+    )
+    assert plot_alarm_timeline(run, tmp_path / "q.png") is None
+    climb = _forces(params, t.size)
+    _climb(climb, t, 1.4, 4.0, 4.5)
+    run = validate_run(
+        "c", {WID: _estimate(quiet, t, params)}, {WID: _truth(climb, t)}, params, _scenario(0.32)
+    )
+    png = plot_alarm_timeline(run, tmp_path / "c.png")
+    assert png is not None and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -67,11 +68,17 @@ def _truth(f: dict[str, np.ndarray], t: np.ndarray) -> WheelsetTruth:
     )
 
 
-def _estimate(f: dict[str, np.ndarray], t: np.ndarray, params: MonitorParams) -> WheelsetEstimate:
-    """An estimate with these forces, assessed by the onboard logic (limits of the file)."""
+def _estimate(
+    f: dict[str, np.ndarray], t: np.ndarray, params: MonitorParams, nadal: float | None = None
+) -> WheelsetEstimate:
+    """An estimate with these forces, assessed by the onboard logic (limits of the file,
+    Nadal's replaced by ``nadal`` if given)."""
     n = t.size
     v = np.full(n, V)
     sp = params.estimator.safety
+    limits = limits_for(params.vehicle, WID, sp)
+    if nadal is not None:
+        limits = replace(limits, nadal=nadal)
     safety = assess(
         SafetyInputs(
             t,
@@ -85,7 +92,7 @@ def _estimate(f: dict[str, np.ndarray], t: np.ndarray, params: MonitorParams) ->
             f["Q_R"],
             np.ones(n, dtype=bool),
         ),
-        limits_for(params.vehicle, WID, sp),
+        limits,
         sp,
     )
     zeros = np.zeros(n)
@@ -127,13 +134,14 @@ def test_truth_labels_are_the_onboard_assessment_at_the_true_friction(
     f = _forces(params, t.size)
     _climb(f, t, 1.0, 4.0, 4.3)  # above Nadal at mu 0.5 (0.947), below at 0.32 (1.29)
     dry = truth_safety(_truth(f, t), t, params, WID, 0.5)
-    nominal = truth_safety(_truth(f, t), t, params, WID, params.vehicle.friction_coefficient)
+    nominal = truth_safety(_truth(f, t), t, params, WID, 0.32)
     col = int(Criterion.FLANGE_CLIMB_RIGHT)
     assert dry.levels[:, col].max() == ERROR
     assert nominal.levels[:, col].max() < ERROR
-    # the same function as onboard: with the file's friction, equal to the estimate's levels
-    est = _estimate(f, t, params)
-    np.testing.assert_array_equal(nominal.levels, est.safety.levels)
+    # the same function as onboard: with the same limits, equal to the estimate's levels
+    for mu, truth in ((0.5, dry), (0.32, nominal)):
+        est = _estimate(f, t, params, nadal=nadal_limit(math.radians(70.0), mu))
+        np.testing.assert_array_equal(truth.levels, est.safety.levels)
     assert nadal_limit(math.radians(70.0), 0.5) == pytest.approx(0.947, abs=1e-3)
 
 
@@ -177,15 +185,24 @@ def test_a_late_error_misses_the_goal(params: MonitorParams) -> None:
     assert "ws1 flange_climb_right ERROR @4.06s" in run_table([run])
 
 
-def test_the_nominal_friction_misses_a_dry_rail_climb(params: MonitorParams) -> None:
+def test_an_onboard_friction_below_the_true_one_misses_a_climb(params: MonitorParams) -> None:
     t = _times()
     f = _forces(params, t.size)
-    _climb(f, t, 1.0, 4.0, 4.3)  # truth at mu 0.5: ERROR; onboard at mu 0.32: nothing
+    onboard = limits_for(params.vehicle, WID, params.estimator.safety).nadal
+    mu = 0.7  # wetter than any onboard setting: Nadal 0.71 at 70 deg
+    true_limit = nadal_limit(math.radians(params.vehicle.flange_angle_deg), mu)
+    assert true_limit < 0.95 * onboard
+    yq = 0.5 * (true_limit + 0.95 * onboard)  # above the true limit, below the onboard one
+    _climb(f, t, yq, 4.0, 4.3)
     run = validate_run(
-        "dry", {WID: _estimate(f, t, params)}, {WID: _truth(f, t)}, params, _scenario(0.5)
+        "dry", {WID: _estimate(f, t, params)}, {WID: _truth(f, t)}, params, _scenario(mu)
     )
-    assert run.truth_nadal < 1.0 < run.onboard_nadal
-    missed = [d for d in run.detections if not d.detected]
+    assert run.truth_nadal == pytest.approx(true_limit) and run.onboard_nadal == onboard
+    missed = [
+        d
+        for d in run.detections
+        if not d.detected and d.episode.criterion == Criterion.FLANGE_CLIMB_RIGHT
+    ]
     assert {d.episode.level for d in missed} == {WARN, ERROR}
     assert alarm_goals([run]).error_in_time is False
 

@@ -23,6 +23,8 @@ PAPER_PARAMS: Final = "ita_tram_paper.yaml"
 REFERENCE_VEHICLE: Final = "ita_tram_reference_model.yaml"
 #: The scenario folder (S1-S4, the calibration grid).
 SCENARIOS: Final = "scenarios"
+#: The campaign folder (calibration.yaml, validation.yaml, test.yaml: docs/evaluation.md).
+CAMPAIGN: Final = "campaign"
 
 #: The repository root when running from a source checkout (it holds package.xml).
 _CHECKOUT: Final = Path(__file__).resolve().parents[2]

@@ -10,7 +10,8 @@ input rate actually sent, the safety vectors received per second, the lag of
 the newest one behind the newest input published (in stamp time; as seen by
 this process, whose publishing loop shares the GIL with its receiving thread:
 an upper bound), the recorder's queue and drops, and the input messages the node
-never took (the inputs' ``dropped`` and ``lost`` counts, from /diagnostics);
+took and never took (the inputs' counts and their ``dropped`` and ``lost``, from
+/diagnostics; cumulative);
 catch-up is the time after the rate falls back until the lag is under 50 ms and
 the recorder's queue under 1000 messages, both for good.
 
@@ -65,6 +66,7 @@ class Outputs:
         self.recorder: dict[str, str] = {}
         self.recorder_message = ""
         self.inputs_dropped: dict[str, int] = {}  # per input topic: never taken by the node
+        self.inputs_taken: dict[str, int] = {}  # per input topic: taken (accepted or refused)
         self.lock = threading.Lock()
 
     def on_safety(self, data: bytes) -> None:
@@ -83,6 +85,9 @@ class Outputs:
                 values = {kv.key: kv.value for kv in st.values}
                 n = int(values.get("dropped", "0")) + int(values.get("lost", "0"))
                 self.inputs_dropped[st.hardware_id] = n
+                self.inputs_taken[st.hardware_id] = sum(
+                    int(v) for k, v in values.items() if k not in ("dropped", "lost")
+                )
 
 
 def main() -> int:
@@ -155,7 +160,7 @@ def main() -> int:
         )
         print(
             "phase    t_min  RSS_MB  node_CPU_%  inputs_Hz  safety_per_s  lag_ms  rec_queued  "
-            "rec_dropped  inputs_dropped  load",
+            "rec_dropped  inputs_taken  inputs_dropped  load",
             flush=True,
         )
         base_ns = time.time_ns()
@@ -175,7 +180,8 @@ def main() -> int:
                 f"{phase:8} {minute:5.1f}  {rss_mb(child.pid):6.1f}  "
                 f"{100 * (cpu - state['cpu']) / dt:10.1f}  {(sent - state['sent']) / dt / 22:9.0f}  "
                 f"{(n_out - state['out']) / dt:12.0f}  {lag_ms:6.1f}  {queued:10d}  "
-                f"{out.recorder.get('dropped', '?'):>11}  {sum(out.inputs_dropped.values()):14d}  "
+                f"{out.recorder.get('dropped', '?'):>11}  {sum(out.inputs_taken.values()):12d}  "
+                f"{sum(out.inputs_dropped.values()):14d}  "
                 f"{os.getloadavg()[0]:4.1f}",
                 flush=True,
             )
@@ -219,6 +225,12 @@ def main() -> int:
         stamp_ns, _ = publish(fast, args.minutes * 60, base_ns, "overload", 60.0)
         _, caught = publish(slow, args.recover_s, stamp_ns + 10_000_000, "fallback", 5.0)
         alive = child.poll() is None
+        print(
+            f"inputs sent {sent}; the node's counts (from its last /diagnostics, topics with a "
+            f"status): taken {sum(out.inputs_taken.values())}, dropped oldest-first or lost "
+            f"{sum(out.inputs_dropped.values())}",
+            flush=True,
+        )
         print(
             f"node alive: {'yes' if alive else 'NO'}; caught up after the fall-back: "
             + (f"within {caught:.0f} s" if caught is not None else "no")

@@ -48,7 +48,7 @@ def test_demo_quick_runs_the_whole_pipeline(
     assert len(calibrated.provenance.calibrated_on) == 3
     validate_json(json.loads((out / "evaluation.json").read_text()))
     assert (out / "report.html").stat().st_size > 100_000
-    assert len(list((out / "runs").glob("*.mcap"))) == 4
+    assert len(list((out / "runs").glob("*.mcap"))) == 5  # 3 calibration, 1 validation, 1 test
 
 
 def test_quick_and_full_demo_write_to_different_folders(

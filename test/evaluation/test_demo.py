@@ -58,7 +58,7 @@ def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     assert outcome.chosen.startswith("creep")
     cal = load_params(outcome.calibrated)
     assert cal.estimator.distribution.model == "creep"
-    header = outcome.calibrated.read_text().splitlines()[:3]
+    header = outcome.calibrated.read_text().splitlines()[:6]
     assert any("Chosen on validation runs (va)" in h for h in header)
     doc = json.loads(outcome.evaluation_json.read_text())
     validate_json(doc)

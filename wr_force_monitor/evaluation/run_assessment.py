@@ -1,8 +1,8 @@
 """The EN 14363 / UIC 518 assessment of a test run, of the estimate and of the truth.
 
 Both go through :func:`wr_force_monitor.core.en14363.assess_run` (20 Hz
-low-pass, 2 m means every 0.5 m, percentiles per section; docs/safety-
-assessment.md) with the same curvature and section codes (the truth's track)
+low-pass, 2 m means every 0.5 m, percentiles per section;
+docs/safety-assessment.md) with the same curvature and section codes (the truth's track)
 and the same limits (the parameter file's safety section, the wheelset's
 static loads). Per wheelset the table gives the largest ratio value / limit
 over the sections of Y/Q (either wheel), the track-shift force H

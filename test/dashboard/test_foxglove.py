@@ -105,8 +105,18 @@ def test_the_bridge_forwards_the_node_bytes_with_ros2msg_schemas(
         assert "/diagnostics" in client.channels and "/wr_force_monitor/alarms" in client.channels
         client.subscribe(7, safety)
         feeder.publish(messages)
-        wait_for(lambda: len(out.safety["ws1"]) >= 150, 20.0, "the node's safety vectors")
-        wait_for(lambda: len(client.messages.get(7, [])) >= 100, 20.0, "forwarded messages")
+        wait_for(
+            lambda: len(out.safety["ws1"]) >= 150,
+            20.0,
+            "the node's safety vectors",
+            progress=lambda: len(out.safety["ws1"]),
+        )
+        wait_for(
+            lambda: len(client.messages.get(7, [])) >= 100,
+            20.0,
+            "forwarded messages",
+            progress=lambda: len(client.messages.get(7, [])),
+        )
         # what Foxglove gets is what DDS carried: rclpy reads it as the node's message
         got = [deserialize_message(d, JointState) for d in client.messages[7]]
         assert all(list(m.name) == list(SAFETY_FIELDS) for m in got)

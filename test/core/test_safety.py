@@ -201,3 +201,25 @@ def test_online_nadal_limit_at_the_conservative_flange_friction() -> None:
     assert dry.nadal == pytest.approx(1.027327, abs=1e-6)
     nominal = limits_for(p.vehicle, "ws1", replace(p.estimator.safety, flange_climb_friction=0.32))
     assert nominal.nadal == pytest.approx(1.291766, abs=1e-6)
+
+
+def test_one_home_of_the_onboard_flange_climb_rule() -> None:
+    """Node/replay (limits_for), the alarm validation and the report's Y/Q figure take the
+    onboard Nadal limit from core.estimator.flange_climb_limit, for every wheelset alike."""
+    import inspect
+    from dataclasses import replace
+
+    from wr_force_monitor.core.estimator import flange_climb_limit, limits_for
+    from wr_force_monitor.evaluation import alarms, plots
+
+    from .helpers import ita_params
+
+    p = ita_params()
+    for mu in (0.3, 0.5, 0.7):
+        sp = replace(p.estimator.safety, flange_climb_friction=mu)
+        tan = math.tan(math.radians(p.vehicle.flange_angle_deg))
+        assert flange_climb_limit(p.vehicle, sp) == pytest.approx((tan - mu) / (1 + mu * tan))
+        for ws in p.vehicle.wheelsets:
+            assert limits_for(p.vehicle, ws.id, sp).nadal == flange_climb_limit(p.vehicle, sp)
+    for module in (alarms, plots):  # no second reading of safety.flange_climb_friction
+        assert "flange_climb_friction" not in inspect.getsource(module)

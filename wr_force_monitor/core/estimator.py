@@ -46,7 +46,7 @@ from wr_force_monitor.core.safety import (
     assess,
     distance_travelled,
     nadal_limit,
-    wheelset_limits,
+    prudhomme_limit_n,
 )
 from wr_force_monitor.core.surrogate import capped_radius_m
 from wr_force_monitor.core.suspension import primary_forces
@@ -714,17 +714,24 @@ def _uncertainties(
     }
 
 
-def limits_for(vehicle: VehicleParams, wheelset_id: str, safety: SafetyParams) -> WheelsetLimits:
-    """The safety limits of one wheelset: its static loads, the flange angle and the
+def flange_climb_limit(vehicle: VehicleParams, safety: SafetyParams) -> float:
+    """Nadal's limit [-] the onboard alarms apply: the vehicle's flange angle at the
     conservative flange-climb friction ``safety.flange_climb_friction`` (not the vehicle's
-    nominal friction: Nadal's limit falls as friction rises)."""
+    nominal friction: Nadal's limit falls as friction rises). The one home of this rule:
+    :func:`limits_for` (node, replay, alarm validation) and the report's Y/Q figure use it."""
+    return _nadal_of(vehicle.flange_angle_deg, safety.flange_climb_friction)
+
+
+def limits_for(vehicle: VehicleParams, wheelset_id: str, safety: SafetyParams) -> WheelsetLimits:
+    """The safety limits of one wheelset: its static loads, Prud'homme's limit of its axle
+    load and Nadal's limit of :func:`flange_climb_limit`."""
     ws = vehicle.wheelset(wheelset_id)
-    return wheelset_limits(
-        ws.static_wheel_load_left_n,
-        ws.static_wheel_load_right_n,
-        math.radians(vehicle.flange_angle_deg),
-        safety.flange_climb_friction,
-        safety,
+    q0_l, q0_r = ws.static_wheel_load_left_n, ws.static_wheel_load_right_n
+    return WheelsetLimits(
+        Q0_L=q0_l,
+        Q0_R=q0_r,
+        nadal=flange_climb_limit(vehicle, safety),
+        prudhomme_n=prudhomme_limit_n(q0_l + q0_r, safety.prudhomme_alpha),
     )
 
 

@@ -47,7 +47,7 @@ import numpy.typing as npt
 import yaml
 
 from wr_force_monitor.config.params import MonitorParams
-from wr_force_monitor.core.estimator import WheelsetEstimate, limits_for
+from wr_force_monitor.core.estimator import WheelsetEstimate, flange_climb_limit, limits_for
 from wr_force_monitor.core.safety import (
     ERROR,
     WARN,
@@ -269,18 +269,12 @@ def validate_run(
         ch = truth.chainage_m[np.isfinite(truth.chainage_m)]
         if ch.size:
             distance_km = max(distance_km, float(ch[-1] - ch[0]) / 1e3)
-    first = next(iter(estimates), None)
-    onboard = (
-        limits_for(params.vehicle, first, params.estimator.safety).nadal
-        if first is not None
-        else math.nan
-    )
     return RunAlarms(
         name=name,
         distance_km=distance_km,
         truth_friction=friction,
         truth_nadal=nadal_limit(flange, friction),
-        onboard_nadal=onboard,
+        onboard_nadal=flange_climb_limit(params.vehicle, params.estimator.safety),
         quiet=not truth_eps,
         truth_episodes=tuple(truth_eps),
         published_episodes=tuple(pub_eps),

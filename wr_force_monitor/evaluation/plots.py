@@ -23,7 +23,8 @@ except ModuleNotFoundError as exc:  # the [report] extra
     raise MissingExtraError("matplotlib", "report", "the report's figures") from exc
 
 from wr_force_monitor.config.params import MonitorParams
-from wr_force_monitor.core.safety import nadal_limit, sliding_mean_distance, yq_limit
+from wr_force_monitor.core.estimator import flange_climb_limit
+from wr_force_monitor.core.safety import sliding_mean_distance, yq_limit
 from wr_force_monitor.evaluation.compare import RunEvaluation, WheelsetComparison
 from wr_force_monitor.evaluation.quantities import QUANTITIES
 from wr_force_monitor.evaluation.sections import section_masks
@@ -119,7 +120,7 @@ def plot_yq(ev: RunEvaluation, params: MonitorParams) -> Figure:
     comps = list(ev.wheelsets.values())
     sp = params.estimator.safety
     veh = params.vehicle
-    nadal = nadal_limit(math.radians(veh.flange_angle_deg), sp.flange_climb_friction)
+    nadal = flange_climb_limit(veh, sp)
     fig = _new_figure(len(comps), row_height=2.2)
     axes = fig.subplots(len(comps), 2, sharex=True, squeeze=False)
     for row, c in enumerate(comps):

@@ -8,11 +8,13 @@ from pathlib import Path
 import pytest
 
 from test.evaluation import synthetic as syn
-from wr_force_monitor.config.params import load_params
+from wr_force_monitor.config.params import MonitorParams, load_params
 from wr_force_monitor.errors import InputDataError
+from wr_force_monitor.evaluation.calibration import calibrate, with_uncertainty
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs, fingerprint
 from wr_force_monitor.evaluation.compare import validate_json
 from wr_force_monitor.evaluation.demo import run_campaign
+from wr_force_monitor.evaluation.runs import load_mcap_run
 
 
 class Counting:
@@ -47,6 +49,13 @@ def _specs(params_path: Path, tag: str = "v1") -> tuple[list[RunSpec], list[Coun
     return specs, makers
 
 
+def _u(params: MonitorParams) -> list[float]:
+    """Every model-part value of the uncertainty block [N], default then per wheelset."""
+    u = params.estimator.uncertainty
+    blocks = [u.default, *(u.per_wheelset[w] for w in sorted(u.per_wheelset))]
+    return [x for m in blocks for x in (*m.tangent, *m.curve)]
+
+
 def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     params_path = syn.write_params(tmp_path / "params.yaml")
     out = tmp_path / "demo"
@@ -58,7 +67,7 @@ def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     assert outcome.chosen.startswith("creep")
     cal = load_params(outcome.calibrated)
     assert cal.estimator.distribution.model == "creep"
-    header = outcome.calibrated.read_text().splitlines()[:3]
+    header = [h for h in outcome.calibrated.read_text().splitlines() if h.startswith("#")]
     assert any("Chosen on validation runs (va)" in h for h in header)
     doc = json.loads(outcome.evaluation_json.read_text())
     validate_json(doc)
@@ -72,6 +81,17 @@ def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     assert "va" in text.split("Validation runs")[1].split("Table 4")[0]
     # two smooth test runs -> 2 x 4 checks of the smooth goal set
     assert "8 of 8 goal checks met" in text
+    # the file carries the uncertainty fitted for the chosen (creep) coefficients, the step
+    # calibrate ends with, not the one calibrate fitted for its own paper coefficients
+    base = load_params(params_path)
+    cal_runs = [load_mcap_run(out / "runs" / f"{sc.name}.mcap", base) for sc in syn.GRID]
+    refit = with_uncertainty(
+        cal_runs, cal, per_wheelset=bool(cal.estimator.corrections.per_wheelset)
+    )
+    assert _u(cal) == pytest.approx(_u(refit), rel=1e-9, abs=1e-6)
+    paper = calibrate(cal_runs, base, per_wheelset=True, distribution_model="paper").params
+    assert _u(cal) != pytest.approx(_u(paper), rel=1e-3)
+    assert "with_uncertainty" in outcome.calibrated.read_text()
     # second time: nothing is simulated again
     specs2, makers2 = _specs(params_path)
     lines.clear()

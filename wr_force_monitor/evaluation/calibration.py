@@ -366,9 +366,7 @@ def calibrate(
         [r.name for r in runs],
         "calibrate",
     )
-    params = with_estimator(
-        params, uncertainty=fit_uncertainty(runs, params, per_wheelset=per_wheelset)
-    )
+    params = with_uncertainty(runs, params, per_wheelset=per_wheelset)
     return CalibrationResult(
         params, tuple(fits), tuple(skipped), tuple(r.name for r in runs), tuple(fitted)
     )
@@ -451,6 +449,22 @@ def fit_uncertainty(
         accelerometer_noise_m_s2=base.accelerometer_noise_m_s2,
         default=_model_uncertainty(pooled),
         per_wheelset=per,
+    )
+
+
+def with_uncertainty(
+    runs: Sequence[RunData], params: MonitorParams, *, per_wheelset: bool
+) -> MonitorParams:
+    """``params`` with the model part of the uncertainty fitted for exactly its coefficients.
+
+    The one step that writes the ``uncertainty`` block: :func:`calibrate` ends with it, and
+    the demo applies it again to the candidate it chose (another distribution model, or
+    without per-wheelset blocks, has other residuals than the fit it was derived from).
+    ``per_wheelset``: a block per wheelset besides the default, as ``calibrate
+    --per-wheelset`` writes.
+    """
+    return with_estimator(
+        params, uncertainty=fit_uncertainty(runs, params, per_wheelset=per_wheelset)
     )
 
 

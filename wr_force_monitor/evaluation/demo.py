@@ -37,8 +37,10 @@ from wr_force_monitor.evaluation.calibration import (
     calibrated_for,
     fit_table,
     global_only,
+    uncertainty_table,
     with_correction_basis,
     with_distribution_model,
+    with_uncertainty,
 )
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs
 from wr_force_monitor.evaluation.compare import RunEvaluation, evaluate_run, write_json
@@ -172,12 +174,21 @@ def run_campaign(
     for name, (s, _, _) in scores.items():
         if math.isfinite(s) and s > scores[chosen][0]:
             chosen = name
-    params = calibrated_for(
-        pool[chosen],
-        [s.name for s in cal],
-        f"demo ({chosen}; chosen on validation runs {', '.join(s.name for s in val)})",
+    # the uncertainty's model part again, for the chosen coefficients (calibrate fitted it for
+    # its own per-wheelset paper fit); per wheelset when the candidate is, as calibrate does
+    params = with_uncertainty(
+        cal_runs,
+        calibrated_for(
+            pool[chosen],
+            [s.name for s in cal],
+            f"demo ({chosen}; chosen on validation runs {', '.join(s.name for s in val)})",
+        ),
+        per_wheelset=bool(pool[chosen].estimator.corrections.per_wheelset),
     )
     say(candidate_table(scores, chosen))
+    say()
+    say(f"Uncertainty of the chosen candidate ({chosen}), fitted on the calibration runs:")
+    say(uncertainty_table(params))
     say()
     conditions = {s.name: s.condition for s in specs}
     say("Validation runs, chosen candidate (worst wheelset, corrected):")
@@ -192,6 +203,8 @@ def run_campaign(
             f"# Base parameters: {params_path.name}",
             f"# Calibrated on: {', '.join(s.name for s in cal)}",
             f"# Chosen on validation runs ({', '.join(s.name for s in val)}): {chosen}",
+            "# Uncertainty (model part): evaluation.calibration.with_uncertainty on the",
+            "# calibration runs, for the chosen candidate's coefficients.",
         ]
     )
     calibrated.write_text(params_to_yaml(params, original_mapping(params_path), header=header))

@@ -92,6 +92,12 @@ def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     paper = calibrate(cal_runs, base, per_wheelset=True, distribution_model="paper").params
     assert _u(cal) != pytest.approx(_u(paper), rel=1e-3)
     assert "with_uncertainty" in outcome.calibrated.read_text()
+    # the test runs' coverage: its table, and the verdict's uncertainty line judges it
+    assert "Coverage of the 95 % band (test runs" in text and "all test runs" in text
+    verdict = text.split("Verdict (")[1].split("Alarm validation")[0]
+    assert "not measured" not in verdict
+    assert "uncertainty: the 95 % band covers the truth 93-97 %" in verdict
+    assert "(1 of 1 classes)" in verdict or "(0 of 1 classes)" in verdict
     # second time: nothing is simulated again
     specs2, makers2 = _specs(params_path)
     lines.clear()

@@ -22,7 +22,7 @@ import numpy.typing as npt
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.core.estimator import WheelsetEstimate
 from wr_force_monitor.core.uncertainty import COVERAGE_FACTOR_95
-from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S
+from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S, RunEvaluation
 from wr_force_monitor.evaluation.runs import RunData
 from wr_force_monitor.evaluation.sections import section_masks
 from wr_force_monitor.evaluation.truth import WheelsetTruth
@@ -81,26 +81,55 @@ def _series(
     }
 
 
+#: wheelset -> quantity -> section -> Coverage of one run.
+RunCoverage = dict[str, dict[str, dict[str, Coverage]]]
+
+
+def wheelset_coverage(
+    est: WheelsetEstimate, truth: WheelsetTruth, skip_start_s: float = DEFAULT_SKIP_START_S
+) -> dict[str, dict[str, Coverage]]:
+    """quantity -> section -> Coverage of one wheelset's estimate against its truth."""
+    t = np.asarray(est.t_s, dtype=np.float64)
+    late = t >= t[0] + skip_start_s if t.size else np.zeros(0, dtype=bool)
+    masks = section_masks(truth.section)
+    per_q: dict[str, dict[str, Coverage]] = {}
+    for q, (e, ref, u) in _series(est, truth).items():
+        ok = late & np.isfinite(e) & np.isfinite(ref) & np.isfinite(u)
+        inside = np.abs(e - ref) <= COVERAGE_FACTOR_95 * u
+        per_q[q] = {
+            sec: Coverage(int(np.sum(inside & ok & m)), int(np.sum(ok & m)))
+            for sec, m in masks.items()
+        }
+    return per_q
+
+
+def estimates_coverage(
+    estimates: Mapping[str, WheelsetEstimate],
+    truths: Mapping[str, WheelsetTruth],
+    skip_start_s: float = DEFAULT_SKIP_START_S,
+) -> RunCoverage:
+    """wheelset -> quantity -> section -> Coverage of a run's estimates."""
+    return {
+        wid: wheelset_coverage(est, truths[wid], skip_start_s) for wid, est in estimates.items()
+    }
+
+
 def run_coverage(
     run: RunData, params: MonitorParams, skip_start_s: float = DEFAULT_SKIP_START_S
-) -> dict[str, dict[str, dict[str, Coverage]]]:
-    """wheelset -> quantity -> section -> Coverage of one run."""
-    out: dict[str, dict[str, dict[str, Coverage]]] = {}
-    for wid, est in run.estimate(params).items():
-        truth = run.truth[wid]
-        t = np.asarray(est.t_s, dtype=np.float64)
-        late = t >= t[0] + skip_start_s if t.size else np.zeros(0, dtype=bool)
-        masks = section_masks(truth.section)
-        per_q: dict[str, dict[str, Coverage]] = {}
-        for q, (e, ref, u) in _series(est, truth).items():
-            ok = late & np.isfinite(e) & np.isfinite(ref) & np.isfinite(u)
-            inside = np.abs(e - ref) <= COVERAGE_FACTOR_95 * u
-            per_q[q] = {
-                sec: Coverage(int(np.sum(inside & ok & m)), int(np.sum(ok & m)))
-                for sec, m in masks.items()
-            }
-        out[wid] = per_q
-    return out
+) -> RunCoverage:
+    """The estimator over ``run`` with ``params``, then :func:`estimates_coverage`."""
+    return estimates_coverage(run.estimate(params), run.truth, skip_start_s)
+
+
+def evaluation_coverage(
+    ev: RunEvaluation, skip_start_s: float = DEFAULT_SKIP_START_S
+) -> RunCoverage:
+    """:func:`estimates_coverage` of an evaluated run (its estimates as published, and truth)."""
+    return estimates_coverage(
+        {w: c.raw for w, c in ev.wheelsets.items()},
+        {w: c.truth for w, c in ev.wheelsets.items()},
+        skip_start_s,
+    )
 
 
 def pooled(

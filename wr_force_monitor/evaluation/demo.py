@@ -44,6 +44,7 @@ from wr_force_monitor.evaluation.calibration import (
 )
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs
 from wr_force_monitor.evaluation.compare import RunEvaluation, evaluate_run, write_json
+from wr_force_monitor.evaluation.coverage import coverage_table, evaluation_coverage, pooled
 from wr_force_monitor.evaluation.plots import compact_figures
 from wr_force_monitor.evaluation.report import ReportSection, img_tag, write_report
 from wr_force_monitor.evaluation.run_assessment import assess_evaluation, assessment_table
@@ -57,7 +58,7 @@ from wr_force_monitor.evaluation.summary import (
     worst,
 )
 from wr_force_monitor.evaluation.tables import format_tables
-from wr_force_monitor.evaluation.verdict import verdict_table
+from wr_force_monitor.evaluation.verdict import coverage_by_class, verdict_table
 from wr_force_monitor.progress import progress_iter
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
@@ -223,8 +224,15 @@ def run_campaign(
     say("Goals per test run (corrected, worst wheelset, the goals of the run's condition class):")
     say(goals_text)
     say()
+    coverage = {ev.name: evaluation_coverage(ev) for ev in evals}
+    coverage_text = coverage_table(
+        [*coverage_by_class(coverage, conditions), ("all test runs", pooled(coverage.values()))]
+    )
+    say("Coverage of the 95 % band (test runs, the calibrated file; wheelsets pooled per class):")
+    say(coverage_text)
+    say()
     alarms = {ev.name: run_alarms(ev, final) for ev in _progress(evals, "alarms", progress)}
-    verdict, v_met, v_judged = verdict_table(evals, conditions, alarms)
+    verdict, v_met, v_judged = verdict_table(evals, conditions, alarms, coverage)
     say("Verdict (the issue's goals per condition class, test runs only):")
     say(verdict)
     say()
@@ -261,6 +269,7 @@ def run_campaign(
         ),
         ReportSection("Test runs", robust),
         ReportSection("Goals per test run", goals_text),
+        ReportSection("Coverage of the 95 % band (test runs, per condition class)", coverage_text),
         ReportSection("Alarm validation (test runs)", alarm_text),
     ]
     report = write_report(

@@ -6,8 +6,13 @@ beside it; a goal is met when the worst value reaches the threshold.
 Alarm goals (evaluation/alarms.py) per class: every truth ERROR episode
 raised as ERROR within the duration rule + 0.1 s, every truth WARN episode at
 least as WARN, no ERROR on a run whose truth stays below WARN; "-" where the
-class's runs had nothing to judge. Uncertainty coverage is reported as not
-measured until the estimator publishes an uncertainty.
+class's runs had nothing to judge.
+Uncertainty goal (evaluation/coverage.py) per class: the share of samples
+whose truth lies inside the published 95 % band (estimate +- 1.96 u), pooled
+over the class's runs and every wheelset, whole run (the first second left
+out), for each of H, Q outer/inner, Y outer/inner and Y/Q outer/inner; met
+when every quantity lies in 93-97 %. The worst figure is the one farthest
+from 95 %, named with its quantity (and class, over all classes).
 """
 
 from __future__ import annotations
@@ -19,6 +24,16 @@ from dataclasses import dataclass
 from wr_force_monitor.evaluation.alarms import RunAlarms, alarm_goals
 from wr_force_monitor.evaluation.compare import RunEvaluation
 from wr_force_monitor.evaluation.conditions import CONDITIONS, GOAL_SETS, Goal, goals_of
+from wr_force_monitor.evaluation.coverage import (
+    COVERAGE_GOAL_PCT,
+    COVERAGE_QUANTITIES,
+    Coverage,
+    RunCoverage,
+    pooled,
+)
+
+#: Section the uncertainty goal is judged on (the whole run).
+COVERAGE_SECTION = "total"
 
 
 @dataclass(frozen=True)
@@ -44,6 +59,41 @@ def goal_result(evaluations: Sequence[RunEvaluation], goal: Goal) -> GoalResult:
     return GoalResult(goal, worst, rmse, where, worst >= goal.threshold_pct)
 
 
+@dataclass(frozen=True)
+class CoverageResult:
+    """The uncertainty goal over a set of runs (one condition class, say)."""
+
+    per_quantity: dict[str, Coverage]  # COVERAGE_QUANTITIES -> pooled, COVERAGE_SECTION
+    worst_quantity: str  # farthest from 95 %; "" when nothing was judged
+    worst_pct: float
+    met: bool | None  # every quantity with samples in COVERAGE_GOAL_PCT; None: no samples
+
+
+def coverage_result(cov: Mapping[str, Mapping[str, Coverage]]) -> CoverageResult:
+    """Judge pooled coverage (quantity -> section -> Coverage, :func:`~.coverage.pooled`)."""
+    lo, hi = COVERAGE_GOAL_PCT
+    per = {q: cov.get(q, {}).get(COVERAGE_SECTION, Coverage(0, 0)) for q in COVERAGE_QUANTITIES}
+    judged = {q: c.pct for q, c in per.items() if c.samples}
+    if not judged:
+        return CoverageResult(per, "", math.nan, None)
+    mid = 0.5 * (lo + hi)
+    worst = max(judged, key=lambda q: abs(judged[q] - mid))
+    met = all(lo <= p <= hi for p in judged.values())
+    return CoverageResult(per, worst, judged[worst], met)
+
+
+def coverage_by_class(
+    coverage: Mapping[str, RunCoverage], conditions: Mapping[str, str]
+) -> list[tuple[str, dict[str, dict[str, Coverage]]]]:
+    """(class, pooled coverage) per condition class with runs in ``coverage``, in report order."""
+    out = []
+    for key in CONDITIONS:
+        runs = [cov for name, cov in coverage.items() if conditions.get(name) == key]
+        if runs:
+            out.append((key, pooled(runs)))
+    return out
+
+
 def _mark(ok: bool | None) -> str:
     return "-" if ok is None else ("met" if ok else "MISSED")
 
@@ -52,18 +102,26 @@ def verdict_table(
     evaluations: Sequence[RunEvaluation],
     conditions: Mapping[str, str],
     alarms: Mapping[str, RunAlarms],
+    coverage: Mapping[str, RunCoverage],
 ) -> tuple[str, int, int]:
-    """The verdict text and (goals met, goals judged) over every class."""
+    """The verdict text and (goals met, goals judged) over every class.
+
+    ``coverage``: run name -> its coverage (evaluation.coverage.evaluation_coverage);
+    a class none of whose runs is in it has its uncertainty goal unjudged ("-")."""
     labels = [g.label for g in GOAL_SETS["smooth"]]
     head = "".join(f"{lab:>22}" for lab in labels)
     lines = [
         "test runs only; corrected; every wheelset; cell = worst agreement % (paper Eq. 37) "
         "(RMSE kN) and met / MISSED",
         f"  {'condition class':<16} {'runs':>4} {'goal set':<22}{head}"
-        f"{'ERROR in time':>18}{'WARN detected':>16}{'ERROR on quiet':>18}",
+        f"{'ERROR in time':>18}{'WARN detected':>16}{'ERROR on quiet':>18}"
+        f"{'95 % band 93-97 %':>28}",
     ]
     worst_lines: list[str] = []
     met = judged = 0
+    lo, hi = COVERAGE_GOAL_PCT
+    by_class = dict(coverage_by_class(coverage, conditions))
+    cov_results: dict[str, CoverageResult] = {}
     for key, cond in CONDITIONS.items():
         evs = [e for e in evaluations if conditions.get(e.name) == key]
         if not evs:
@@ -94,18 +152,40 @@ def verdict_table(
                 met += ok
                 judged += 1
             acells.append(f"{detail} {_mark(ok)}")
+        cr = coverage_result(by_class.get(key, {}))
+        if cr.met is not None:
+            cov_results[key] = cr
+            met += cr.met
+            judged += 1
+            ccell = f"{cr.worst_pct:.1f} {cr.worst_quantity} {_mark(cr.met)}"
+        else:
+            ccell = "-"
         gs = cond.goal_set or "alarms only"
         if gs in GOAL_SETS:
             gs += " (" + "/".join(f"{g.threshold_pct:g}" for g in GOAL_SETS[gs]) + ")"
         lines.append(
             f"  {key:<16} {len(evs):>4} {gs:<22}"
             + "".join(cells)
-            + f"{acells[0]:>18}{acells[1]:>16}{acells[2]:>18}"
+            + f"{acells[0]:>18}{acells[1]:>16}{acells[2]:>18}{ccell:>28}"
         )
-    lines.append(
-        "  uncertainty: 95 % band coverage 93-97 % per quantity: not measured (the estimator "
-        "publishes no uncertainty yet)"
+    goal = (
+        f"  uncertainty: the 95 % band covers the truth {lo:g}-{hi:g} % of the time for each "
+        "quantity (every wheelset, whole run)"
     )
+    if cov_results:
+        k, cr = max(cov_results.items(), key=lambda kv: abs(kv[1].worst_pct - 0.5 * (lo + hi)))
+        n_met = sum(bool(r.met) for r in cov_results.values())
+        lines.append(
+            f"{goal}: {_mark(n_met == len(cov_results))} ({n_met} of {len(cov_results)} "
+            f"classes); worst {cr.worst_pct:.1f} % ({cr.worst_quantity}, {k})"
+        )
+        everything = coverage_result(pooled(coverage.values()))
+        lines.append(
+            "    all test runs pooled: "
+            + ", ".join(f"{q} {c.pct:.1f}" for q, c in everything.per_quantity.items() if c.samples)
+        )
+    else:
+        lines.append(f"{goal}: - (no coverage of any run)")
     lines.append(f"  {met} of {judged} goals met")
     if worst_lines:
         lines.append("where the worst value of each force goal is:")

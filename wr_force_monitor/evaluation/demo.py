@@ -37,11 +37,14 @@ from wr_force_monitor.evaluation.calibration import (
     calibrated_for,
     fit_table,
     global_only,
+    uncertainty_table,
     with_correction_basis,
     with_distribution_model,
+    with_uncertainty,
 )
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs
 from wr_force_monitor.evaluation.compare import RunEvaluation, evaluate_run, write_json
+from wr_force_monitor.evaluation.coverage import coverage_table, evaluation_coverage, pooled
 from wr_force_monitor.evaluation.plots import compact_figures
 from wr_force_monitor.evaluation.report import ReportSection, img_tag, write_report
 from wr_force_monitor.evaluation.run_assessment import assess_evaluation, assessment_table
@@ -55,7 +58,7 @@ from wr_force_monitor.evaluation.summary import (
     worst,
 )
 from wr_force_monitor.evaluation.tables import format_tables
-from wr_force_monitor.evaluation.verdict import verdict_table
+from wr_force_monitor.evaluation.verdict import coverage_by_class, verdict_table
 from wr_force_monitor.progress import progress_iter
 
 PACKAGE_DIR = Path(__file__).resolve().parents[1]
@@ -172,12 +175,21 @@ def run_campaign(
     for name, (s, _, _) in scores.items():
         if math.isfinite(s) and s > scores[chosen][0]:
             chosen = name
-    params = calibrated_for(
-        pool[chosen],
-        [s.name for s in cal],
-        f"demo ({chosen}; chosen on validation runs {', '.join(s.name for s in val)})",
+    # the uncertainty's model part again, for the chosen coefficients (calibrate fitted it for
+    # its own per-wheelset paper fit); per wheelset when the candidate is, as calibrate does
+    params = with_uncertainty(
+        cal_runs,
+        calibrated_for(
+            pool[chosen],
+            [s.name for s in cal],
+            f"demo ({chosen}; chosen on validation runs {', '.join(s.name for s in val)})",
+        ),
+        per_wheelset=bool(pool[chosen].estimator.corrections.per_wheelset),
     )
     say(candidate_table(scores, chosen))
+    say()
+    say(f"Uncertainty of the chosen candidate ({chosen}), fitted on the calibration runs:")
+    say(uncertainty_table(params))
     say()
     conditions = {s.name: s.condition for s in specs}
     say("Validation runs, chosen candidate (worst wheelset, corrected):")
@@ -192,6 +204,8 @@ def run_campaign(
             f"# Base parameters: {params_path.name}",
             f"# Calibrated on: {', '.join(s.name for s in cal)}",
             f"# Chosen on validation runs ({', '.join(s.name for s in val)}): {chosen}",
+            "# Uncertainty (model part): evaluation.calibration.with_uncertainty on the",
+            "# calibration runs, for the chosen candidate's coefficients.",
         ]
     )
     calibrated.write_text(params_to_yaml(params, original_mapping(params_path), header=header))
@@ -210,8 +224,15 @@ def run_campaign(
     say("Goals per test run (corrected, worst wheelset, the goals of the run's condition class):")
     say(goals_text)
     say()
+    coverage = {ev.name: evaluation_coverage(ev) for ev in evals}
+    coverage_text = coverage_table(
+        [*coverage_by_class(coverage, conditions), ("all test runs", pooled(coverage.values()))]
+    )
+    say("Coverage of the 95 % band (test runs, the calibrated file; wheelsets pooled per class):")
+    say(coverage_text)
+    say()
     alarms = {ev.name: run_alarms(ev, final) for ev in _progress(evals, "alarms", progress)}
-    verdict, v_met, v_judged = verdict_table(evals, conditions, alarms)
+    verdict, v_met, v_judged = verdict_table(evals, conditions, alarms, coverage)
     say("Verdict (the issue's goals per condition class, test runs only):")
     say(verdict)
     say()
@@ -248,6 +269,7 @@ def run_campaign(
         ),
         ReportSection("Test runs", robust),
         ReportSection("Goals per test run", goals_text),
+        ReportSection("Coverage of the 95 % band (test runs, per condition class)", coverage_text),
         ReportSection("Alarm validation (test runs)", alarm_text),
     ]
     report = write_report(

@@ -18,10 +18,10 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from mcap.data_stream import ReadDataStream
 from mcap.reader import make_reader
-from mcap.records import Channel, Chunk, Message, MessageIndex
-from mcap.stream_reader import StreamReader, breakup_chunk
+from mcap.records import Chunk, Message
+from mcap.stream_reader import breakup_chunk
 
-from test.bag.conftest import assert_rosbags_reads
+from test.bag.conftest import assert_rosbags_reads, check_indexes, chunk_layout, file_records
 from test.bag.samples import diagnostics, imu, joint_state, wrench
 from wr_force_monitor.bag.errors import BagError
 from wr_force_monitor.bag.mcap_chunks import MESSAGE_HEADER, MESSAGE_HEADER_SIZE
@@ -91,96 +91,6 @@ def _write_batched(
             )
 
 
-def _records(source: Path | io.BytesIO) -> list[tuple[str, bytes, int, int, int]]:
-    """(topic, data, log time, publish time, sequence) in file order, every message record."""
-    stream: Any = open(source, "rb") if isinstance(source, Path) else source  # noqa: SIM115
-    stream.seek(0)
-    channels: dict[int, str] = {}
-    out = []
-    try:
-        for record in StreamReader(stream, skip_magic=False).records:
-            if isinstance(record, Channel):
-                channels[record.id] = record.topic
-            elif isinstance(record, Message):
-                out.append(
-                    (
-                        channels[record.channel_id],
-                        bytes(record.data),
-                        record.log_time,
-                        record.publish_time,
-                        record.sequence,
-                    )
-                )
-    finally:
-        if isinstance(source, Path):
-            stream.close()
-    return out
-
-
-def _check_indexes(data: bytes) -> None:
-    """Summary statistics and every chunk / message index agree with the chunks' records."""
-    reader = make_reader(io.BytesIO(data))
-    summary = reader.get_summary()
-    assert summary is not None and summary.statistics is not None
-    stats = summary.statistics
-    counts: dict[int, int] = {}
-    all_times: list[int] = []
-    for index in summary.chunk_indexes:
-        stream = ReadDataStream(io.BytesIO(data[index.chunk_start_offset :]))
-        assert stream.read1() == 0x06
-        length = stream.read8()
-        assert 9 + length == index.chunk_length
-        chunk = Chunk.read(stream)
-        assert chunk.uncompressed_size == index.uncompressed_size
-        assert len(chunk.data) == index.compressed_size
-        assert chunk.compression == index.compression
-        records = list(breakup_chunk(chunk, validate_crc=True))
-        messages = [r for r in records if isinstance(r, Message)]
-        times = [m.log_time for m in messages]
-        assert (chunk.message_start_time, chunk.message_end_time) == (min(times), max(times))
-        assert (index.message_start_time, index.message_end_time) == (min(times), max(times))
-        all_times += times
-        # each message index: entries ordered by time, each pointing at a message of its channel
-        uncompressed = _uncompressed(chunk)
-        seen = 0
-        for cid, offset in index.message_index_offsets.items():
-            s = ReadDataStream(io.BytesIO(data[offset:]))
-            assert s.read1() == 0x07
-            s.read8()
-            mi = MessageIndex.read(s)
-            assert mi.channel_id == cid
-            assert [t for t, _ in mi.records] == sorted(t for t, _ in mi.records)
-            for t, off in mi.records:
-                r = ReadDataStream(io.BytesIO(uncompressed[off:]))
-                assert r.read1() == 0x05
-                r.read8()
-                m = Message.read(r, len(uncompressed) - off - 9)
-                assert (m.channel_id, m.log_time) == (cid, t)
-            seen += len(mi.records)
-            counts[cid] = counts.get(cid, 0) + len(mi.records)
-        assert seen == len(messages)
-        ends = [o for o in index.message_index_offsets.values()]
-        assert min(ends) == index.chunk_start_offset + index.chunk_length
-    assert stats.chunk_count == len(summary.chunk_indexes)
-    assert stats.message_count == len(all_times) == sum(counts.values())
-    assert dict(stats.channel_message_counts) == counts
-    assert (stats.message_start_time, stats.message_end_time) == (min(all_times), max(all_times))
-    assert stats.channel_count == len(summary.channels)
-    assert stats.schema_count == len(summary.schemas)
-
-
-def _uncompressed(chunk: Any) -> bytes:
-    if chunk.compression == "zstd":
-        import zstandard
-
-        return bytes(zstandard.ZstdDecompressor().decompress(chunk.data, chunk.uncompressed_size))
-    if chunk.compression == "lz4":
-        import lz4.frame
-
-        return bytes(lz4.frame.decompress(chunk.data))
-    return bytes(chunk.data)
-
-
 def test_message_header_packs_like_mcap_python() -> None:
     from mcap.data_stream import RecordBuilder
 
@@ -200,14 +110,14 @@ def test_batch_equals_one_by_one(tmp_path: Path, compression: str) -> None:
     one, batched = tmp_path / "one.mcap", tmp_path / "batch.mcap"
     _write_one_by_one(one, items, compression=compression, chunk_size=4096)
     _write_batched(batched, items, 97, compression=compression, chunk_size=4096)
-    assert _records(batched) == _records(one)
+    assert file_records(batched) == file_records(one)
     # per-message sequence numbers count per channel from 1
     seqs: dict[str, int] = {}
-    for topic, _, _, _, seq in _records(batched):
+    for topic, _, _, _, seq in file_records(batched):
         seqs[topic] = seqs.get(topic, 0) + 1
         assert seq == seqs[topic]
     data = batched.read_bytes()
-    _check_indexes(data)
+    check_indexes(data)
     assert len(make_reader(io.BytesIO(data)).get_summary().chunk_indexes) > 5  # type: ignore[union-attr]
     assert_rosbags_reads(batched, [(topic, msg, t) for topic, msg, t in messages])
     with BagReader(batched) as reader:
@@ -242,8 +152,8 @@ def test_batch_and_single_writes_mix(tmp_path: Path) -> None:
         assert w.message_count == len(items)
     one = tmp_path / "one.mcap"
     _write_one_by_one(one, items, chunk_size=2048)
-    assert _records(path) == _records(one)
-    _check_indexes(path.read_bytes())
+    assert file_records(path) == file_records(one)
+    check_indexes(path.read_bytes())
 
 
 @settings(max_examples=25, deadline=None)
@@ -270,19 +180,10 @@ def test_any_split_into_chunks_matches(
     one, batched = io.BytesIO(), io.BytesIO()
     _write_one_by_one(one, items, chunk_size=chunk_size, compression="none")
     _write_batched(batched, items, batch, chunk_size=chunk_size, compression="none")
-    assert _records(batched) == _records(one)
-    _check_indexes(batched.getvalue())
+    assert file_records(batched) == file_records(one)
+    check_indexes(batched.getvalue())
     # the same chunk boundaries as the one-by-one path (channel records may come earlier)
-    assert _chunk_layout(batched.getvalue()) == _chunk_layout(one.getvalue())
-
-
-def _chunk_layout(data: bytes) -> list[tuple[int, int, int]]:
-    summary = make_reader(io.BytesIO(data)).get_summary()
-    assert summary is not None
-    return [
-        (i.message_start_time, i.message_end_time, i.uncompressed_size)
-        for i in summary.chunk_indexes
-    ]
+    assert chunk_layout(batched.getvalue()) == chunk_layout(one.getvalue())
 
 
 def test_truncated_batch_file_recovers_whole_chunks(tmp_path: Path) -> None:
@@ -293,7 +194,7 @@ def test_truncated_batch_file_recovers_whole_chunks(tmp_path: Path) -> None:
     data = full.read_bytes()
     summary = make_reader(io.BytesIO(data)).get_summary()
     assert summary is not None
-    file_order = _records(full)
+    file_order = file_records(full)
     cut = tmp_path / "cut.mcap"
     done = 0  # messages in the chunks before the current one
     assert len(summary.chunk_indexes) >= 4

@@ -1,4 +1,5 @@
-"""Replay writes its outputs in batches: the file does not depend on the batch size.
+"""Replay writes its outputs in steps (BagWriter.write_blocks): the file does not depend
+on the step size.
 
 The order in the file is the node's: by header stamp, an alarm change before
 the sample messages of the same stamp, and per sample the left wrench, the
@@ -13,12 +14,11 @@ from pathlib import Path
 
 import pytest
 from mcap.reader import make_reader
-from mcap.records import Channel, Message
-from mcap.stream_reader import StreamReader
 
-from test.bag.conftest import assert_rosbags_reads
+from test.bag.conftest import assert_rosbags_reads, chunk_layout, file_records
 from test.conftest import PARAMS_FILE
 from test.live.synthetic import Episode, sensor_messages, write_bag
+from wr_force_monitor.bag import writer
 from wr_force_monitor.bag.reader import BagReader
 from wr_force_monitor.config.params import load_params
 from wr_force_monitor.interface import alarms_topic
@@ -34,48 +34,20 @@ def recording(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return write_bag(tmp_path_factory.mktemp("rec") / "in.mcap", msgs)
 
 
-def _file_order(data: bytes) -> list[tuple[str, bytes, int, int, int]]:
-    channels: dict[int, str] = {}
-    out = []
-    for record in StreamReader(io.BytesIO(data), skip_magic=False).records:
-        if isinstance(record, Channel):
-            channels[record.id] = record.topic
-        elif isinstance(record, Message):
-            out.append(
-                (
-                    channels[record.channel_id],
-                    bytes(record.data),
-                    record.log_time,
-                    record.publish_time,
-                    record.sequence,
-                )
-            )
-    return out
-
-
-def _chunks(path: Path) -> list[tuple[int, int, int]]:
-    summary = make_reader(io.BytesIO(path.read_bytes())).get_summary()
-    assert summary is not None
-    return [
-        (i.message_start_time, i.message_end_time, i.uncompressed_size)
-        for i in summary.chunk_indexes
-    ]
-
-
 @pytest.mark.parametrize("batch", [1, 7, 500])
-def test_file_is_independent_of_the_batch_size(
+def test_file_is_independent_of_the_step_size(
     recording: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, batch: int
 ) -> None:
     params = load_params(PARAMS_FILE)
     reference = tmp_path / "one_batch.mcap"
     summary = replay.replay_file(recording, params, reference)
     assert sum(summary.alarm_changes.values()) >= 3  # alarms inserted between sample messages
-    monkeypatch.setattr(replay, "BATCH_MESSAGES", batch)
+    monkeypatch.setattr(writer, "BLOCK_STEP_MESSAGES", batch)
     seen: list[tuple[int, int]] = []
     out = tmp_path / "batched.mcap"
     replay.replay_file(recording, params, out, progress=lambda d, t: seen.append((d, t)))
-    assert _file_order(out.read_bytes()) == _file_order(reference.read_bytes())
-    assert _chunks(out) == _chunks(reference)
+    assert file_records(out) == file_records(reference)
+    assert chunk_layout(out.read_bytes()) == chunk_layout(reference.read_bytes())
     total = summary.messages_written
     assert seen[-1] == (total, total)
     assert all(a[0] <= b[0] for a, b in itertools.pairwise(seen))
@@ -86,7 +58,7 @@ def test_order_counts_and_readers(recording: Path, tmp_path: Path) -> None:
     out = tmp_path / "out.mcap"
     summary = replay.replay_file(recording, params, out)
     data = out.read_bytes()
-    records = _file_order(data)
+    records = file_records(data)
     assert len(records) == summary.messages_written
     times = [r[2] for r in records]
     assert times == sorted(times)  # file order is header-stamp order

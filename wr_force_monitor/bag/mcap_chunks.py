@@ -33,7 +33,6 @@ from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import (
     Channel,
-    Chunk,
     ChunkIndex,
     DataEnd,
     Footer,
@@ -62,9 +61,52 @@ MESSAGE_HEADER_SIZE: Final = MESSAGE_HEADER.itemsize  # 31
 #: Message record length field counts channel id, sequence and both times besides the data.
 _MESSAGE_FIXED: Final = 2 + 4 + 8 + 8
 _INDEX_ENTRY: Final = np.dtype([("log_time", "<u8"), ("offset", "<u8")])
+#: A Chunk record's opcode, length, start and end time, uncompressed size and CRC, and the
+#: length of the compression name (which follows, then the length of the records).
+_CHUNK_HEAD: Final = struct.Struct("<BQQQQII")
 
 
-def _no_compression(data: bytes) -> bytes:
+def message_headers(
+    channel_ids: npt.ArrayLike,
+    sequences: npt.ArrayLike,
+    log_times: npt.ArrayLike,
+    publish_times: npt.ArrayLike,
+    data_sizes: npt.ArrayLike,
+) -> npt.NDArray[np.void]:
+    """The Message records' fields before their data, one row per message (scalars broadcast)."""
+    headers = np.empty(np.shape(log_times), dtype=MESSAGE_HEADER)
+    headers["opcode"] = Opcode.MESSAGE
+    headers["length"] = np.asarray(data_sizes, dtype=np.uint64) + _MESSAGE_FIXED
+    headers["channel_id"] = channel_ids
+    headers["sequence"] = sequences
+    headers["log_time"] = log_times
+    headers["publish_time"] = publish_times
+    return headers
+
+
+def message_records(
+    channel_id: int,
+    first_sequence: int,
+    log_times: npt.NDArray[np.uint64],
+    publish_times: npt.NDArray[np.uint64],
+    data_size: int,
+    fill: Callable[[npt.NDArray[np.uint8]], None],
+) -> npt.NDArray[np.uint8]:
+    """Complete Message records of ``n`` messages of one channel whose data are all
+    ``data_size`` bytes, one row each (``(n, 31 + data_size)``): the header fields
+    packed with numpy, then ``fill`` writes the data into the ``(n, data_size)`` view
+    after them (no copy of the data in between). Sequences count up from
+    ``first_sequence``."""
+    n = len(log_times)
+    out = np.empty((n, MESSAGE_HEADER_SIZE + data_size), dtype=np.uint8)
+    sequences = np.arange(first_sequence, first_sequence + n, dtype=np.uint32)
+    headers = message_headers(channel_id, sequences, log_times, publish_times, data_size)
+    out[:, :MESSAGE_HEADER_SIZE] = headers.view(np.uint8).reshape(n, MESSAGE_HEADER_SIZE)
+    fill(out[:, MESSAGE_HEADER_SIZE:])
+    return out
+
+
+def _no_compression(data: bytes | memoryview) -> bytes | memoryview:
     return data
 
 
@@ -74,7 +116,7 @@ def _no_compression(data: bytes) -> bytes:
 ZSTD_LEVEL: Final = 1
 
 
-def _compressor(compression: str) -> tuple[str, Callable[[bytes], bytes]]:
+def _compressor(compression: str) -> tuple[str, Callable[[bytes | memoryview], bytes | memoryview]]:
     """(name in the Chunk record, compress function); the names mcap-python writes."""
     if compression == "zstd":
         import zstandard
@@ -83,7 +125,7 @@ def _compressor(compression: str) -> tuple[str, Callable[[bytes], bytes]]:
     if compression == "lz4":
         import lz4.frame
 
-        compress: Callable[[bytes], bytes] = lz4.frame.compress
+        compress: Callable[[bytes | memoryview], bytes | memoryview] = lz4.frame.compress
         return "lz4", compress
     return "", _no_compression
 
@@ -110,7 +152,7 @@ class _OpenChunk:
     """Messages collected for the next Chunk record."""
 
     def __init__(self) -> None:
-        self.pieces: list[bytes] = []
+        self.pieces: list[bytes | memoryview] = []
         self.size = 0
         self.count = 0
         self.channel_ids: list[npt.NDArray[np.uint16]] = []
@@ -150,7 +192,7 @@ class ChunkedMcapWriter:
         self._pending_size = 0
 
     # -- plain records -------------------------------------------------------------
-    def _write(self, data: bytes) -> None:
+    def _write(self, data: bytes | memoryview) -> None:
         self._stream.write(data)
         self._position += len(data)
 
@@ -239,6 +281,20 @@ class ChunkedMcapWriter:
         self._pack_pending()
         self._add(channel_ids, sequences, log_times, publish_times, datas)
 
+    def add_record_buffer(
+        self,
+        buffer: bytes | memoryview,
+        record_sizes: npt.NDArray[np.int64],
+        channel_ids: npt.NDArray[np.uint16],
+        log_times: npt.NDArray[np.uint64],
+    ) -> None:
+        """Append complete Message records (:func:`message_records`) that lie back to back
+        in ``buffer``, in that order; ``record_sizes``, ``channel_ids`` and ``log_times`` are
+        theirs, one per record (their sizes add up to the buffer's length)."""
+        self._pack_pending()
+        view = memoryview(buffer)  # the chunks keep views: the buffer must not change
+        self._add_pieces(lambda j0, j1, b0, b1: view[b0:b1], record_sizes, channel_ids, log_times)
+
     def _add(
         self,
         channel_ids: npt.NDArray[np.uint16],
@@ -251,75 +307,80 @@ class ChunkedMcapWriter:
         if n == 0:
             return
         sizes = np.fromiter(map(len, datas), dtype=np.uint64, count=n)
-        headers = np.empty(n, dtype=MESSAGE_HEADER)
-        headers["opcode"] = Opcode.MESSAGE
-        headers["length"] = sizes + _MESSAGE_FIXED
-        headers["channel_id"] = channel_ids
-        headers["sequence"] = sequences
-        headers["log_time"] = log_times
-        headers["publish_time"] = publish_times
-        record_sizes = (sizes + MESSAGE_HEADER_SIZE).astype(np.int64)
-        ends = np.cumsum(record_sizes)  # end of message j counted from the batch's start
+        headers = message_headers(channel_ids, sequences, log_times, publish_times, sizes)
         raw = headers.tobytes()
+        h = MESSAGE_HEADER_SIZE
+        pieces: list[bytes] = [b""] * (2 * n)  # header, data, header, data ...
+        pieces[0::2] = [raw[i * h : (i + 1) * h] for i in range(n)]
+        pieces[1::2] = datas
+        record_sizes = (sizes + h).astype(np.int64)
+        self._add_pieces(
+            lambda j0, j1, b0, b1: b"".join(pieces[2 * j0 : 2 * j1]),
+            record_sizes,
+            channel_ids,
+            log_times,
+        )
+
+    def _add_pieces(
+        self,
+        records: Callable[[int, int, int, int], bytes | memoryview],
+        record_sizes: npt.NDArray[np.int64],
+        channel_ids: npt.NDArray[np.uint16],
+        log_times: npt.NDArray[np.uint64],
+    ) -> None:
+        """Records into chunks; ``records(j0, j1, b0, b1)`` gives the bytes of records
+        ``j0 .. j1 - 1`` (bytes ``b0 .. b1 - 1`` counted from the first record's start)."""
+        n = len(record_sizes)
+        if n == 0:
+            return
+        ends = np.cumsum(record_sizes)  # end of record j counted from the batch's start
         start = 0
         while start < n:
             before = int(ends[start - 1]) if start else 0
             # mcap-python's rule: a chunk is finished by the message that makes it exceed the size
             limit = self._chunk_size - self._chunk.size + before
             stop = min(int(np.searchsorted(ends, limit, side="right")) + 1, n)
-            self._append(raw, datas, start, stop, ends, before, record_sizes, headers)
-            if self._chunk.size > self._chunk_size:
+            chunk = self._chunk
+            chunk.pieces.append(records(start, stop, before, int(ends[stop - 1])))
+            offsets = ends[start:stop] - record_sizes[start:stop] - before + chunk.size
+            chunk.offsets.append(offsets.astype(np.uint64))
+            chunk.channel_ids.append(np.asarray(channel_ids[start:stop], dtype=np.uint16))
+            chunk.log_times.append(np.asarray(log_times[start:stop], dtype=np.uint64))
+            chunk.size += int(ends[stop - 1]) - before
+            chunk.count += stop - start
+            if chunk.size > self._chunk_size:
                 self._finish_chunk()
             start = stop
-
-    def _append(
-        self,
-        raw: bytes,
-        datas: Sequence[bytes],
-        start: int,
-        stop: int,
-        ends: npt.NDArray[np.int64],
-        before: int,
-        record_sizes: npt.NDArray[np.int64],
-        headers: npt.NDArray[np.void],
-    ) -> None:
-        chunk = self._chunk
-        h = MESSAGE_HEADER_SIZE
-        pieces: list[bytes] = [b""] * (2 * (stop - start))
-        pieces[0::2] = [raw[i * h : (i + 1) * h] for i in range(start, stop)]
-        pieces[1::2] = datas[start:stop]
-        chunk.pieces.append(b"".join(pieces))
-        offsets = ends[start:stop] - record_sizes[start:stop] - before + chunk.size
-        chunk.offsets.append(offsets.astype(np.uint64))
-        chunk.channel_ids.append(np.asarray(headers["channel_id"][start:stop]))
-        chunk.log_times.append(np.asarray(headers["log_time"][start:stop]))
-        chunk.size += int(ends[stop - 1]) - before
-        chunk.count += stop - start
 
     def _finish_chunk(self) -> None:
         chunk = self._chunk
         if chunk.count == 0:
             return
         self._chunk = _OpenChunk()
-        records = b"".join(chunk.pieces)
+        records = chunk.pieces[0] if len(chunk.pieces) == 1 else b"".join(chunk.pieces)
         channel_ids = np.concatenate(chunk.channel_ids)
         log_times = np.concatenate(chunk.log_times)
         offsets = np.concatenate(chunk.offsets)
         compressed = self._compress(records)
         start_time, end_time = int(log_times.min()), int(log_times.max())
-        chunk_record = Chunk(
-            compression=self._compression,
-            data=compressed,
-            message_start_time=start_time,
-            message_end_time=end_time,
-            uncompressed_crc=zlib.crc32(records),
-            uncompressed_size=len(records),
+        compression = self._compression.encode()
+        # the Chunk record (op 0x06) written out: its fields, then the compressed records
+        chunk_head = (
+            _CHUNK_HEAD.pack(
+                Opcode.CHUNK,
+                _CHUNK_HEAD.size - 9 + len(compression) + 8 + len(compressed),
+                start_time,
+                end_time,
+                len(records),
+                zlib.crc32(records),
+                len(compression),
+            )
+            + compression
+            + struct.pack("<Q", len(compressed))
         )
-        builder = RecordBuilder()
-        chunk_record.write(builder)
-        chunk_bytes = _end(builder)
+        chunk_length = len(chunk_head) + len(compressed)
         chunk_start = self._position
-        index_start = chunk_start + len(chunk_bytes)
+        index_start = chunk_start + chunk_length
         index_offsets: dict[int, int] = {}
         index_parts: list[bytes] = []
         index_length = 0
@@ -331,13 +392,15 @@ class ChunkedMcapWriter:
             index_parts.append(part)
             index_length += len(part)
             self._channel_counts[cid] = self._channel_counts.get(cid, 0) + count
-        self._write(chunk_bytes + b"".join(index_parts))
+        self._write(chunk_head)
+        self._write(compressed)
+        self._write(b"".join(index_parts))
         self._chunk_indexes.append(
             ChunkIndex(
                 message_start_time=start_time,
                 message_end_time=end_time,
                 chunk_start_offset=chunk_start,
-                chunk_length=len(chunk_bytes),
+                chunk_length=chunk_length,
                 message_index_offsets=index_offsets,
                 message_index_length=index_length,
                 compression=self._compression,

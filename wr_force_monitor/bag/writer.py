@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from types import TracebackType
 from typing import IO, Any, Final, Literal
@@ -32,7 +34,12 @@ from wr_force_monitor.bag.definitions import (
     type_name_of,
 )
 from wr_force_monitor.bag.errors import BagError
-from wr_force_monitor.bag.mcap_chunks import ChunkedMcapWriter
+from wr_force_monitor.bag.mcap_chunks import (
+    MESSAGE_HEADER_SIZE,
+    ChunkedMcapWriter,
+    message_headers,
+    message_records,
+)
 from wr_force_monitor.bag.qos import DEFAULT_QOS, OfferedQos, offered_qos_profiles_yaml
 from wr_force_monitor.bag.rosbag2_metadata import (
     RECORD_NAME,
@@ -52,6 +59,30 @@ SCHEMA_ENCODING: Final = "ros2msg"
 MESSAGE_RECORD_OVERHEAD: Final = 1 + 8 + 2 + 4 + 8 + 8
 
 Opener = Callable[[Path], IO[bytes]]
+#: Messages put into records per step of :meth:`BagWriter.write_blocks` (bounds the memory).
+BLOCK_STEP_MESSAGES: Final = 50_000
+
+
+@dataclass(frozen=True)
+class MessageBlock:
+    """The messages of one topic, in stamp order, for :meth:`BagWriter.write_blocks`.
+
+    Either every message has ``size`` bytes and ``fill(out, start, stop)`` writes the
+    CDR bytes of messages ``start .. stop - 1`` into the rows of ``out`` (shape
+    ``(stop - start, size)``; e.g. :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.encode_into`),
+    or ``datas`` holds each message's bytes (``size`` 0, ``fill`` None).
+    """
+
+    topic: str
+    type_name: str
+    log_time_ns: npt.NDArray[np.int64]
+    publish_time_ns: npt.NDArray[np.int64]
+    size: int = 0
+    fill: Callable[[npt.NDArray[np.uint8], int, int], None] | None = None
+    datas: Sequence[bytes] = ()
+
+    def __len__(self) -> int:
+        return len(self.log_time_ns)
 
 
 def library_string() -> str:
@@ -103,6 +134,69 @@ def _header_stamp_ns(msg: Any) -> int | None:
     if stamp is None:
         return None
     return int(stamp.sec) * 1_000_000_000 + int(stamp.nanosec)
+
+
+def _place(
+    buffer: npt.NDArray[np.uint8],
+    dest: npt.NDArray[np.int64],
+    b: MessageBlock,
+    channel_id: int,
+    first_sequence: int,
+    log: npt.NDArray[np.uint64],
+    pub: npt.NDArray[np.uint64],
+    r0: int,
+    r1: int,
+) -> None:
+    """The Message records of messages ``r0 .. r1 - 1`` of a block, into ``buffer`` at
+    offsets ``dest`` (ascending)."""
+    fill = b.fill
+    if fill is None:
+        datas = b.datas[r0:r1]
+        sizes = [len(d) for d in datas]
+        seq = np.arange(first_sequence, first_sequence + len(datas), dtype=np.uint32)
+        raw = message_headers(channel_id, seq, log, pub, sizes).tobytes()
+        h, view = MESSAGE_HEADER_SIZE, memoryview(buffer)  # type: ignore[arg-type]
+        for i, (at, d) in enumerate(zip(dest.tolist(), datas, strict=True)):
+            view[at : at + h] = raw[i * h : (i + 1) * h]
+            view[at + h : at + h + len(d)] = d
+        return
+    rows = message_records(
+        channel_id, first_sequence, log, pub, b.size, lambda out: fill(out, r0, r1)
+    )
+    scatter_rows(buffer, dest, rows)
+
+
+def scatter_rows(
+    buffer: npt.NDArray[np.uint8], dest: npt.NDArray[np.int64], rows: npt.NDArray[np.uint8]
+) -> None:
+    """``buffer[dest[i] : dest[i] + w] = rows[i]`` for every row ``i`` (``dest`` ascending,
+    rows not overlapping): one strided numpy copy per run of equally spaced destinations
+    (a topic among others in a regular interleave is one run), not one per row."""
+    m, w = rows.shape
+    if m == 0:
+        return
+    if int(dest[0]) < 0 or int(dest[-1]) + w > buffer.shape[0]:
+        raise ValueError(
+            f"scatter_rows: rows at {int(dest[0])} .. {int(dest[-1]) + w} "
+            f"outside the buffer of {buffer.shape[0]} bytes"
+        )
+    gaps = np.diff(dest)
+    if m > 1 and int(gaps.min()) < w:
+        raise ValueError(f"scatter_rows: destinations closer than the row width {w}")
+    # a run i .. c: gaps[i .. c-1] equal; runs end where the spacing changes
+    changes = (np.flatnonzero(gaps[1:] != gaps[:-1]) + 1).tolist()
+    ends = [*changes, m - 1]
+    i = 0
+    for c in ends:
+        if c < i:
+            continue
+        count, d0 = c - i + 1, int(dest[i])
+        g = int(gaps[i]) if count > 1 else w
+        view: npt.NDArray[np.uint8] = np.ndarray(
+            (count, w), dtype=np.uint8, buffer=buffer, offset=d0, strides=(g, 1)
+        )
+        view[...] = rows[i : i + count]
+        i = c + 1
 
 
 class BagWriter:
@@ -372,6 +466,87 @@ class BagWriter:
         self._guard(lambda: self._writer.add_messages(channel_ids, sequences, log_u, pub_u, datas))
         self.message_count += n
         lo, hi = int(log.min()), int(log.max())
+        self._start_ns = lo if self._start_ns is None else min(self._start_ns, lo)
+        self._end_ns = hi if self._end_ns is None else max(self._end_ns, hi)
+
+    def write_blocks(
+        self,
+        blocks: Sequence[MessageBlock],
+        order: npt.ArrayLike,
+        *,
+        progress: Callable[[int], None] | None = None,
+    ) -> None:
+        """Write the messages of ``blocks`` interleaved: message ``j`` is the next
+        unwritten message of ``blocks[order[j]]`` (so ``order`` holds each block's index
+        as often as it has messages). The file equals one :meth:`write_serialized` per
+        message in that order, byte for byte, at a fraction of the cost: the records of
+        fixed-size messages are packed with numpy, rows of a block at a time, and only
+        cut per message where the chunks join them. ``progress(done)`` after each step.
+        """
+        order = np.asarray(order)
+        n = len(order)
+        if order.ndim != 1 or (n and order.dtype.kind not in "iu"):
+            raise BagError("write_blocks: order must be a 1-d array of block indexes")
+        if n and (int(order.min()) < 0 or int(order.max()) >= len(blocks)):
+            raise BagError(f"write_blocks: order must lie within 0 .. {len(blocks) - 1}")
+        counts = np.bincount(order, minlength=len(blocks)) if n else np.zeros(len(blocks))
+        for k, b in enumerate(blocks):
+            if int(counts[k]) != len(b):
+                raise BagError(
+                    f"write_blocks: {b.topic}: {len(b)} messages, but order names it "
+                    f"{int(counts[k])} times"
+                )
+            if (b.fill is None) == (b.size > 0) or (b.fill is None and len(b.datas) != len(b)):
+                raise BagError(f"write_blocks: {b.topic}: give either size and fill, or datas")
+            if len(b.publish_time_ns) != len(b):
+                raise BagError(f"write_blocks: {b.topic}: one publish time per message")
+            for label, arr in (("log", b.log_time_ns), ("publish", b.publish_time_ns)):
+                if len(arr) and (int(arr.min()) < 0 or int(arr.max()) >= 2**64):
+                    raise BagError(
+                        f"write_blocks: {b.topic}: {label} times must be within 0 .. 2^64-1 ns"
+                    )
+        if len({b.topic for b in blocks}) != len(blocks):
+            raise BagError("write_blocks: one block per topic")
+        if n == 0:
+            return
+        ids = [self.register_topic(b.topic, b.type_name) for b in blocks]
+        first_seq = [self._sequence.get(cid, 0) + 1 for cid in ids]
+        done = [0] * len(blocks)  # messages of each block written so far
+        data_sizes = [
+            np.full(len(b), b.size, dtype=np.int64)
+            if b.fill is not None
+            else np.fromiter(map(len, b.datas), dtype=np.int64, count=len(b))
+            for b in blocks
+        ]
+        for j0 in range(0, n, BLOCK_STEP_MESSAGES):
+            step = order[j0 : j0 + BLOCK_STEP_MESSAGES]
+            sizes = np.empty(len(step), dtype=np.int64)
+            channel_ids = np.empty(len(step), dtype=np.uint16)
+            log_times = np.empty(len(step), dtype=np.uint64)
+            where = [(k, np.flatnonzero(step == k)) for k in np.unique(step).tolist()]
+            for k, at in where:
+                sizes[at] = MESSAGE_HEADER_SIZE + data_sizes[k][done[k] : done[k] + len(at)]
+                channel_ids[at] = ids[k]
+                log_times[at] = blocks[k].log_time_ns[done[k] : done[k] + len(at)]
+            starts = np.cumsum(sizes) - sizes  # of each record in the step's buffer
+            buffer = np.empty(int(sizes.sum()), dtype=np.uint8)
+            for k, at in where:
+                b, r0 = blocks[k], done[k]
+                r1 = done[k] = r0 + len(at)
+                log = b.log_time_ns[r0:r1].astype(np.uint64)
+                pub = b.publish_time_ns[r0:r1].astype(np.uint64)
+                _place(buffer, starts[at], b, ids[k], first_seq[k] + r0, log, pub, r0, r1)
+            add = partial(
+                self._writer.add_record_buffer, buffer.data, sizes, channel_ids, log_times
+            )
+            self._guard(add)
+            if progress is not None:
+                progress(min(j0 + BLOCK_STEP_MESSAGES, n))
+        for k, cid in enumerate(ids):
+            self._sequence[cid] = first_seq[k] - 1 + len(blocks[k])
+        self.message_count += n
+        lo = min(int(b.log_time_ns.min()) for b in blocks if len(b))
+        hi = max(int(b.log_time_ns.max()) for b in blocks if len(b))
         self._start_ns = lo if self._start_ns is None else min(self._start_ns, lo)
         self._end_ns = hi if self._end_ns is None else max(self._end_ns, hi)
 

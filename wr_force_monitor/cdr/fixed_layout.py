@@ -49,18 +49,34 @@ class FixedLayout:
 
     def encode(self, stamp_ns: npt.NDArray[np.int64], values: npt.NDArray[np.float64]) -> bytes:
         """All messages concatenated (``size`` bytes each), in row order."""
-        n = int(stamp_ns.shape[0])
-        vals = np.ascontiguousarray(values, dtype="<f8").reshape(n, self.value_count)
-        out = np.empty((n, self.size), dtype=np.uint8)
-        out[:] = np.frombuffer(self.template, dtype=np.uint8)
-        sec = (stamp_ns // 1_000_000_000).astype("<i4")
-        nsec = (stamp_ns % 1_000_000_000).astype("<u4")
-        o = self.stamp_offset
-        out[:, o : o + 4] = sec.view(np.uint8).reshape(n, 4)
-        out[:, o + 4 : o + 8] = nsec.view(np.uint8).reshape(n, 4)
-        v = self.values_offset
-        out[:, v : v + 8 * self.value_count] = vals.view(np.uint8).reshape(n, 8 * self.value_count)
+        out = np.empty((int(stamp_ns.shape[0]), self.size), dtype=np.uint8)
+        self.encode_into(out, stamp_ns, values)
         return out.tobytes()
+
+    def encode_into(
+        self,
+        out: npt.NDArray[np.uint8],
+        stamp_ns: npt.NDArray[np.int64],
+        values: npt.NDArray[np.float64],
+    ) -> None:
+        """Write the messages into the rows of ``out`` (shape ``(n, size)``, may be a view
+        of wider rows, e.g. MCAP records with their header in front)."""
+        n = int(stamp_ns.shape[0])
+        if out.shape != (n, self.size):
+            raise ValueError(f"{self.type_name}: out has shape {out.shape}, not ({n}, {self.size})")
+        vals = np.ascontiguousarray(values, dtype="<f8").reshape(n, self.value_count)
+        s, v = self.stamp_offset, self.values_offset
+        end = v + 8 * self.value_count
+        head, mid, tail = self._parts
+        if s:
+            out[:, :s] = np.frombuffer(head, dtype=np.uint8)
+        out[:, s + 8 : v] = np.frombuffer(mid, dtype=np.uint8)
+        if tail:
+            out[:, end:] = np.frombuffer(tail, dtype=np.uint8)
+        out[:, s : s + 4] = (stamp_ns // 1_000_000_000).astype("<i4").view(np.uint8).reshape(n, 4)
+        nsec = (stamp_ns % 1_000_000_000).astype("<u4")
+        out[:, s + 4 : s + 8] = nsec.view(np.uint8).reshape(n, 4)
+        out[:, v:end] = vals.view(np.uint8).reshape(n, 8 * self.value_count)
 
     def encode_one(self, stamp_ns: int, values: Sequence[float]) -> bytes:
         """One message (the live node's path; equal bytes to :meth:`encode`)."""

@@ -31,7 +31,7 @@ import numpy as np
 import numpy.typing as npt
 
 from wr_force_monitor.bag.qos import ALARM_QOS, DEFAULT_QOS
-from wr_force_monitor.bag.writer import BagWriter
+from wr_force_monitor.bag.writer import BagWriter, MessageBlock
 from wr_force_monitor.cdr.diagnostics import DIAGNOSTIC_ARRAY, DiagnosticArrayEncoder
 from wr_force_monitor.cdr.fixed_layout import FixedLayout, joint_state_layout, wrench_stamped_layout
 from wr_force_monitor.config.params import MonitorParams
@@ -58,8 +58,6 @@ from wr_force_monitor.outputs import (
 )
 
 Progress = Callable[[int, int], None]  # (done, total) messages
-#: Output messages handed to BagWriter.write_serialized_batch per call (bounds the memory used).
-BATCH_MESSAGES = 200_000
 
 
 @dataclass(frozen=True)
@@ -74,14 +72,18 @@ class ReplaySummary:
     periodic_alarms: int = 0  # steady-rate alarm messages (every wheelset in each)
 
 
-@dataclass(frozen=True)
-class _Block:
-    """Messages of one output topic: stamps and their encoded CDR bytes."""
+def _fixed_block(
+    topic: str,
+    layout: FixedLayout,
+    stamps: npt.NDArray[np.int64],
+    values: npt.NDArray[np.float64],
+) -> MessageBlock:
+    """The messages of one output topic: encoded by ``layout`` rows at a time, as written."""
 
-    topic: str
-    layout: FixedLayout
-    stamp_ns: npt.NDArray[np.int64]
-    data: bytes
+    def fill(out: npt.NDArray[np.uint8], start: int, stop: int) -> None:
+        layout.encode_into(out, stamps[start:stop], values[start:stop])
+
+    return MessageBlock(topic, layout.type_name, stamps, stamps, layout.size, fill)
 
 
 def alarm_changes(
@@ -180,39 +182,17 @@ def _wheelset_blocks(
     e: WheelsetEstimate,
     ok: npt.NDArray[np.bool_],
     columns: npt.NDArray[np.float64],
-) -> list[_Block]:
+) -> list[MessageBlock]:
     n = int(ok.sum())
     zeros = np.zeros(n)
     blocks = []
     for side, Q, Y in (("left", e.Q_L[ok], e.Y_L[ok]), ("right", e.Q_R[ok], e.Y_R[ok])):
         layout = wrench_stamped_layout(contact_frame(wid, side))
         vals = np.stack([zeros, -Y, Q, zeros, zeros, zeros], axis=1)
-        blocks.append(_Block(wrench_topic(wid, side), layout, stamps, layout.encode(stamps, vals)))
+        blocks.append(_fixed_block(wrench_topic(wid, side), layout, stamps, vals))
     layout = joint_state_layout(wid, SAFETY_FIELDS)
-    blocks.append(_Block(safety_topic(wid), layout, stamps, layout.encode(stamps, columns)))
+    blocks.append(_fixed_block(safety_topic(wid), layout, stamps, columns))
     return blocks
-
-
-def _batch_datas(
-    blocks: list[_Block], sizes: list[int], ks: npt.NDArray[np.int32], rs: npt.NDArray[np.int64]
-) -> list[bytes]:
-    """The serialized messages (block ``ks[j]``, row ``rs[j]``) in order, as bytes.
-
-    A block's rows in a batch of the stamp-sorted merge are one ascending run
-    (each block is in stamp order, the sort is stable), so each block is cut
-    into messages with one slicing loop and the pieces are placed at their
-    positions with numpy, instead of one index computation per message.
-    """
-    out = np.empty(len(ks), dtype=object)
-    for k in np.unique(ks).tolist():
-        pos = np.flatnonzero(ks == k)
-        lo, size = int(rs[pos[0]]), sizes[k]
-        data = blocks[k].data
-        if int(rs[pos[-1]]) - lo + 1 == len(pos) and bool(np.all(np.diff(rs[pos]) == 1)):
-            out[pos] = [data[i : i + size] for i in range(lo * size, (lo + len(pos)) * size, size)]
-        else:  # not one run (not expected): row by row
-            out[pos] = [data[r * size : (r + 1) * size] for r in rs[pos].tolist()]
-    return list(out.tolist())
 
 
 def replay_recording(
@@ -227,7 +207,7 @@ def replay_recording(
 ) -> ReplaySummary:
     """Write the node's outputs for an already estimated recording (``metadata``: MCAP
     metadata records, e.g. the provenance ``replay_file`` writes)."""
-    blocks: list[_Block] = []
+    blocks: list[MessageBlock] = []
     # (stamp, statuses) of the alarms topic; /diagnostics gets the same statuses
     alarms: list[tuple[int, StatusList]] = []
     published: dict[str, npt.NDArray[np.int64]] = {}
@@ -277,63 +257,36 @@ def replay_recording(
         data = encoder.encode(t, [status_record(w, f) for w, f in items])
         extras += [(t, alarm_k, data), (t, diag_k, data)]
     extras.sort(key=lambda x: (x[0], x[1]))
-    total = sum(len(b.stamp_ns) for b in blocks) + len(extras)
     # merge every topic by stamp (stable: wrench left, right, safety of one sample in order)
-    stamps_cat = np.concatenate([b.stamp_ns for b in blocks] or [np.zeros(0, np.int64)])
+    stamps_cat = np.concatenate([b.log_time_ns for b in blocks] or [np.zeros(0, np.int64)])
     block_of = np.concatenate(
-        [np.full(len(b.stamp_ns), k, dtype=np.int32) for k, b in enumerate(blocks)]
-        or [np.zeros(0, np.int32)]
-    )
-    row_of = np.concatenate(
-        [np.arange(len(b.stamp_ns), dtype=np.int64) for b in blocks] or [np.zeros(0, np.int64)]
+        [np.full(len(b), k, dtype=np.int64) for k, b in enumerate(blocks)]
+        or [np.zeros(0, np.int64)]
     )
     order = np.argsort(stamps_cat, kind="stable")
+    merged = block_of[order]
     qos = {b.topic: DEFAULT_QOS for b in blocks}
     qos[alarms_topic()] = ALARM_QOS
     qos[DIAGNOSTICS_TOPIC] = DEFAULT_QOS
-    merged_stamps = stamps_cat[order]
-    extra_stamps = np.array([t for t, _, _ in extras], dtype=np.int64)
-    extra_topics = np.array([k for _, k, _ in extras], dtype=np.int64)
-    # an alarm goes before the first sample message stamped at or after it
-    extra_at = np.searchsorted(merged_stamps, extra_stamps, side="left")
-    extra_datas = [data for _, _, data in extras]
-    topics = [b.topic for b in blocks] + [alarms_topic(), DIAGNOSTICS_TOPIC]
-    types = [b.layout.type_name for b in blocks] + [DIAGNOSTIC_ARRAY, DIAGNOSTIC_ARRAY]
-    sizes = [b.layout.size for b in blocks]
-    written = 0
+    if extras:
+        # an alarm goes before the first sample message stamped at or after it
+        extra_stamps = np.array([t for t, _, _ in extras], dtype=np.int64)
+        at = np.searchsorted(stamps_cat[order], extra_stamps, side="left")
+        merged = np.insert(merged, at, np.array([k for _, k, _ in extras], dtype=np.int64))
+        for k, topic in ((alarm_k, alarms_topic()), (diag_k, DIAGNOSTICS_TOPIC)):
+            mine = [(t, data) for t, kk, data in extras if kk == k]
+            times = np.array([t for t, _ in mine], dtype=np.int64)
+            blocks.append(
+                MessageBlock(topic, DIAGNOSTIC_ARRAY, times, times, datas=[d for _, d in mine])
+            )
+    total = len(merged)
     with BagWriter(out_path, compression=compression, qos=qos, metadata=metadata) as w:
-        for b in blocks:
-            w.register_topic(b.topic, b.layout.type_name)
-        if extras:
-            w.register_topic(alarms_topic(), DIAGNOSTIC_ARRAY)
-            w.register_topic(DIAGNOSTICS_TOPIC, DIAGNOSTIC_ARRAY)
-        step = BATCH_MESSAGES
-        a = 0
-        for j0 in range(0, len(order) + 1, step):
-            j1 = min(j0 + step, len(order))
-            sel = order[j0:j1]
-            ks, rs = block_of[sel], row_of[sel]
-            datas = _batch_datas(blocks, sizes, ks, rs)
-            index, stamps_step = ks.astype(np.int64), merged_stamps[j0:j1]
-            a1 = a
-            final = j1 == len(order)
-            while a1 < len(extras) and (extra_at[a1] < j1 or final):
-                a1 += 1
-            if a1 > a:
-                at = extra_at[a:a1] - j0
-                index = np.insert(index, at, extra_topics[a:a1])
-                stamps_step = np.insert(stamps_step, at, extra_stamps[a:a1])
-                for offset, (pos, data) in enumerate(
-                    zip(at.tolist(), extra_datas[a:a1], strict=True)
-                ):
-                    datas.insert(pos + offset, data)
-            a = a1
-            w.write_serialized_batch(topics, types, index, datas, stamps_step, stamps_step)
-            written += len(datas)
-            if progress is not None:
-                progress(written, total)
-            if final:
-                break
+        w.write_blocks(
+            blocks,
+            merged,
+            progress=None if progress is None else (lambda done: progress(done, total)),
+        )
+    written = total
     duration = 0.0 if first is None or last is None else (last - first) * 1e-9
     return ReplaySummary(
         input_path=rec.path,

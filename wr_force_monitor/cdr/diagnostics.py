@@ -17,7 +17,8 @@ import struct
 from collections.abc import Sequence
 from typing import Final
 
-from wr_force_monitor.cdr.cursor import CdrError, Reader, Writer, encoded_string
+from wr_force_monitor.cdr.cursor import CdrError, Reader, encoded_string, padding
+from wr_force_monitor.cdr.encapsulation import HEADER
 
 #: The type these bytes are (for recording them).
 DIAGNOSTIC_ARRAY: Final = "diagnostic_msgs/msg/DiagnosticArray"
@@ -27,6 +28,19 @@ _U32: Final = struct.Struct("<I")
 Status = tuple[int, str, str, str, Sequence[tuple[str, str]]]
 
 
+def _padded_string(text: str) -> bytes:
+    """A CDR string followed by the zeros that 4-align what comes after it."""
+    raw = encoded_string(text)
+    return raw + bytes(padding(len(raw), 4))
+
+
+#: ``_LEVELS[r][level]``: a status's level octet at 4k + r (no alignment: an octet) and
+#: the zeros that 4-align the status's name after it.
+_LEVELS: Final = tuple(
+    tuple(bytes((level,)) + bytes(padding(r + 1, 4)) for level in range(256)) for r in range(4)
+)
+
+
 class DiagnosticArrayEncoder:
     """Encodes DiagnosticArray messages; keeps the encodings of strings that repeat."""
 
@@ -34,39 +48,47 @@ class DiagnosticArrayEncoder:
         self.frame_id = frame_id
         self._cache: dict[str, bytes] = {}
 
-    def _string(self, text: str, cache: bool) -> bytes:
-        """The CDR string of ``text`` (the length must start 4-aligned)."""
-        if cache:
-            got = self._cache.get(text)
-            if got is not None:
-                return got
-        out = encoded_string(text)
-        if cache and len(self._cache) < 4096:
-            self._cache[text] = out
-        return out
+    def _string(self, text: str) -> bytes:
+        """:func:`_padded_string` of a text that repeats (names, keys), cached."""
+        got = self._cache.get(text)
+        if got is None:
+            got = _padded_string(text)
+            if len(self._cache) < 4096:
+                self._cache[text] = got
+        return got
 
     def encode(self, stamp_ns: int, statuses: Sequence[Status]) -> bytes:
         """The serialized message, zero-padded to 4 bytes as on the wire.
 
-        Every string length and sequence count is 4-aligned, the level octet is
-        not (the shared :class:`~wr_force_monitor.cdr.cursor.Writer`).
+        The bytes of the CDR rules (tested against rclpy): every string length
+        and sequence count is 4-aligned, a status's level octet is not. Written
+        as one join of pieces that each end 4-aligned, except a status's last
+        value, which the next level octet follows unaligned (``tail``: its bytes
+        past a multiple of 4).
         """
-        w = Writer()
-        put, string = w.put, self._string
+        string, padded = self._string, _padded_string
         sec, nanosec = divmod(stamp_ns, 1_000_000_000)
-        w.buf += _STAMP.pack(sec, nanosec)
-        put(string(self.frame_id, True), 4)
-        put(_U32.pack(len(statuses)), 4)
+        parts = [HEADER, _STAMP.pack(sec, nanosec), string(self.frame_id)]
+        parts.append(_U32.pack(len(statuses)))
+        tail = 0
         for level, name, message, hardware_id, values in statuses:
-            w.octet(level)
-            put(string(name, True), 4)
-            put(string(message, False), 4)
-            put(string(hardware_id, True), 4)
-            put(_U32.pack(len(values)), 4)
+            parts += (
+                _LEVELS[tail][level],
+                string(name),
+                padded(message),
+                string(hardware_id),
+                _U32.pack(len(values)),
+            )
+            tail = 0
             for key, value in values:
-                put(string(key, True), 4)
-                put(string(value, False), 4)
-        return w.message(pad_to=4)
+                parts.append(string(key))
+                parts.append(padded(value))
+            if values:  # the last value unpadded: an octet may follow
+                last = encoded_string(values[-1][1])
+                parts[-1] = last
+                tail = len(last) % 4
+        parts.append(bytes(padding(tail, 4)))  # the message padded to 4 bytes, as on the wire
+        return b"".join(parts)
 
 
 class DiagnosticArrayDecodeError(CdrError):

@@ -110,10 +110,13 @@ def _no_compression(data: bytes | memoryview) -> bytes | memoryview:
     return data
 
 
-#: zstd level of the chunks. Level 1 instead of zstandard's default 3: on replay output
-#: (wrench and safety messages) 1.6x faster (0.77 s instead of 1.25 s for 76 MB) for a
-#: ratio of 5.65 instead of 5.69 (measured 2026-12-17, interleaved on one machine).
-ZSTD_LEVEL: Final = 1
+#: zstd level of the chunks: -3, one of zstd's fast (negative) levels. Compressing the
+#: chunks is the largest single cost of writing replay output (3.2 GB of records per hour
+#: of a six-wheelset recording). Measured 2026-12-17 on 133 MB of replay chunks, CPU time,
+#: median of 3 interleaved rounds, load average 6.8: level 3 0.23 GB/s (ratio 6.43),
+#: level 1 0.49 GB/s (6.56), -1 0.65 (6.46), -3 0.76 (6.26), -4 0.85 (5.59): -3 is 1.55x
+#: level 1 for files 4.8 % larger; below -3 the ratio drops faster than the time.
+ZSTD_LEVEL: Final = -3
 
 
 def _compressor(compression: str) -> tuple[str, Callable[[bytes | memoryview], bytes | memoryview]]:
@@ -134,18 +137,29 @@ def _end(builder: RecordBuilder) -> bytes:
     return bytes(builder.end())  # type: ignore[no-untyped-call]
 
 
-def message_index_record(
-    channel_id: int, log_times: npt.NDArray[np.uint64], offsets: npt.NDArray[np.uint64]
-) -> bytes:
-    """One MessageIndex record (op 0x07), entries ordered by log time (then offset)."""
-    order = np.lexsort((offsets, log_times))
+_MESSAGE_INDEX_HEAD: Final = struct.Struct("<BQHI")
+
+
+def message_index_records(
+    channel_ids: npt.NDArray[np.uint16],
+    log_times: npt.NDArray[np.uint64],
+    offsets: npt.NDArray[np.uint64],
+) -> list[tuple[int, int, bytes]]:
+    """(channel id, message count, MessageIndex record (op 0x07)) of each channel in a chunk,
+    by channel id; entries ordered by log time, then offset. One sort for all channels."""
+    order = np.lexsort((offsets, log_times, channel_ids))
     entries = np.empty(len(order), dtype=_INDEX_ENTRY)
     entries["log_time"] = log_times[order]
     entries["offset"] = offsets[order]
     body = entries.tobytes()
-    return (
-        struct.pack("<BQHI", Opcode.MESSAGE_INDEX, 2 + 4 + len(body), channel_id, len(body)) + body
-    )
+    ids, starts, counts = np.unique(channel_ids[order], return_index=True, return_counts=True)
+    size = _INDEX_ENTRY.itemsize
+    out = []
+    for cid, start, count in zip(ids.tolist(), starts.tolist(), counts.tolist(), strict=True):
+        part = body[start * size : (start + count) * size]
+        head = _MESSAGE_INDEX_HEAD.pack(Opcode.MESSAGE_INDEX, 2 + 4 + len(part), cid, len(part))
+        out.append((cid, count, head + part))
+    return out
 
 
 class _OpenChunk:
@@ -384,10 +398,7 @@ class ChunkedMcapWriter:
         index_offsets: dict[int, int] = {}
         index_parts: list[bytes] = []
         index_length = 0
-        ids, counts = np.unique(channel_ids, return_counts=True)
-        for cid, count in zip(ids.tolist(), counts.tolist(), strict=True):
-            mask = channel_ids == cid
-            part = message_index_record(cid, log_times[mask], offsets[mask])
+        for cid, count, part in message_index_records(channel_ids, log_times, offsets):
             index_offsets[cid] = index_start + index_length
             index_parts.append(part)
             index_length += len(part)

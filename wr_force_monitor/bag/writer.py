@@ -184,11 +184,12 @@ def scatter_rows(
     if m > 1 and int(gaps.min()) < w:
         raise ValueError(f"scatter_rows: destinations closer than the row width {w}")
     # a run i .. c: gaps[i .. c-1] equal; runs end where the spacing changes
+    # (a change at a run's own first element belongs to the run before: skipped)
     changes = (np.flatnonzero(gaps[1:] != gaps[:-1]) + 1).tolist()
     ends = [*changes, m - 1]
     i = 0
     for c in ends:
-        if c < i:
+        if c <= i and not (c == i == m - 1):
             continue
         count, d0 = c - i + 1, int(dest[i])
         g = int(gaps[i]) if count > 1 else w

@@ -12,7 +12,10 @@ the medians and their ratio, the load average, and whether the two outputs hold
 the same messages.
 
     .venv/bin/python benchmarks/bench_replay.py [--minutes 60] [--keep DIR]
-        [--baseline REV --rounds 3] [--split]
+        [--baseline REV --rounds 3] [--input FILE]
+
+``--input FILE`` times a recording made before (by this generator, e.g. kept with
+``--keep``) instead of generating one.
 """
 
 from __future__ import annotations
@@ -218,6 +221,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--minutes", type=float, default=60.0)
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
+    ap.add_argument("--input", type=Path, default=None, help="an existing recording to time")
     ap.add_argument("--baseline", metavar="REV", help="also time this git revision, interleaved")
     ap.add_argument("--rounds", type=int, default=3, help="old/new pairs with --baseline")
     ap.add_argument(
@@ -229,11 +233,18 @@ def main() -> int:
     args = ap.parse_args()
     folder = args.keep or Path(tempfile.mkdtemp(prefix="bench_replay_"))
     folder.mkdir(parents=True, exist_ok=True)
-    src = folder / "hour.mcap"
-    t = time.perf_counter()
-    count = generate(src, args.minutes)
-    gen_s = time.perf_counter() - t
-    print(f"generated {count} messages ({src.stat().st_size / 1e6:.0f} MB) in {gen_s:.1f} s")
+    if args.input is not None:
+        src = args.input
+        print(f"recording {src} ({src.stat().st_size / 1e6:.0f} MB)", flush=True)
+    else:
+        src = folder / "hour.mcap"
+        t = time.perf_counter()
+        count = generate(src, args.minutes)
+        gen_s = time.perf_counter() - t
+        print(
+            f"generated {count} messages ({src.stat().st_size / 1e6:.0f} MB) in {gen_s:.1f} s",
+            flush=True,
+        )
     if args.baseline:
         compare(src, folder, args.baseline, args.rounds, args.clock)
         if args.keep is None:

@@ -20,6 +20,7 @@ with :func:`align` once, when the layout is built.
 from __future__ import annotations
 
 import struct
+from collections.abc import Sequence
 from typing import Final
 
 from wr_force_monitor.cdr.encapsulation import HEADER, HEADER_SIZE, is_plain_little_endian
@@ -159,6 +160,13 @@ class Writer:
         self.align(alignment)
         at = len(self.buf)
         self.buf += bytes(n)
+        return at
+
+    def float64s(self, values: Sequence[float]) -> int:
+        """float64 ``values`` (a fixed array or a struct's fields) 8-aligned; their body offset."""
+        self.align(8)
+        at = len(self.buf)
+        self.buf += struct.pack(f"<{len(values)}d", *values)
         return at
 
     def message(self, pad_to: int = 1) -> bytes:

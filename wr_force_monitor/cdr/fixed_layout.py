@@ -1,10 +1,14 @@
-"""Vectorised CDR encoding of fixed-layout stamped messages (replay's fast path).
+"""Vectorised CDR encoding of fixed-layout stamped messages (outputs, replay, reference model).
 
-A topic of WrenchStamped or of a JointState with fixed joint names has one
-byte layout for every message: only the stamp and the float64 block change.
-:class:`FixedLayout` builds that layout once and fills an ``(n, size)`` byte
-array for ``n`` messages at a time. The bytes are plain little-endian CDR
-(XCDR1, what rmw writes); tests deserialize them with rclpy and compare.
+A topic of WrenchStamped, Imu, TwistStamped or of a JointState with fixed
+joint names has one byte layout for every message: only the stamp and some
+float64 runs change. :class:`FixedLayout` builds that layout once (with
+:class:`~wr_force_monitor.cdr.cursor.Writer`, so the alignment is the one rule
+of :mod:`wr_force_monitor.cdr.cursor`) and fills an ``(n, size)`` byte array
+for ``n`` messages at a time. The bytes are plain little-endian CDR (XCDR1,
+what rmw writes), padding zeroed, ending at the message's real end; tests
+deserialize them with rclpy and compare them with rclpy's serialization
+(test/cdr/test_fixed_layout.py).
 """
 
 from __future__ import annotations
@@ -17,40 +21,74 @@ import numpy as np
 import numpy.typing as npt
 
 from wr_force_monitor.cdr.cursor import Writer
+from wr_force_monitor.cdr.encapsulation import HEADER_SIZE
 
 WRENCH_STAMPED = "geometry_msgs/msg/WrenchStamped"
+TWIST_STAMPED = "geometry_msgs/msg/TwistStamped"
 JOINT_STATE = "sensor_msgs/msg/JointState"
+IMU = "sensor_msgs/msg/Imu"
+
+#: (offset in the message, number of float64 values) of one run of values.
+Run = tuple[int, int]
 
 
 @dataclass(frozen=True)
 class FixedLayout:
+    """One topic's message bytes with the offsets of its stamp and of its value runs.
+
+    The values of a message are the float64 of ``runs`` in order (a row of
+    ``value_count`` numbers); every other byte is the template's.
+    """
+
     type_name: str
     template: bytes
     stamp_offset: int
-    values_offset: int
-    value_count: int
+    runs: tuple[Run, ...]
     #: The whole message as one struct (template bytes, stamp, template bytes, values,
-    #: template bytes) so that :meth:`encode_one` is a single C call.
+    #: template bytes ...) so that :meth:`encode_one` is a single C call.
     _one: struct.Struct = field(init=False, repr=False, compare=False)
-    _parts: tuple[bytes, bytes, bytes] = field(init=False, repr=False, compare=False)
+    _parts: tuple[bytes, ...] = field(init=False, repr=False, compare=False)
+    _bounds: tuple[int, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        s, v, end = self.stamp_offset, self.values_offset, self.values_offset + 8 * self.value_count
-        if not (s >= 0 and s + 8 <= v and end <= len(self.template)):
+        pos, parts, fmt, bounds = self.stamp_offset + 8, [], "<", [0]
+        if self.stamp_offset < 0:
+            raise ValueError(f"{self.type_name}: stamp offset {self.stamp_offset} < 0")
+        parts.append(self.template[: self.stamp_offset])
+        fmt += f"{len(parts[0])}s i I"
+        for offset, count in self.runs:
+            if offset < pos or count <= 0:
+                raise ValueError(
+                    f"{self.type_name}: value run ({offset}, {count}) overlaps the stamp or "
+                    "the run before it, or is empty"
+                )
+            parts.append(self.template[pos:offset])
+            fmt += f" {offset - pos}s {count}d"
+            pos = offset + 8 * count
+            bounds.append(bounds[-1] + count)
+        if pos > len(self.template):
             raise ValueError(f"{self.type_name}: stamp/values offsets outside the template")
-        head, mid, tail = self.template[:s], self.template[s + 8 : v], self.template[end:]
-        fmt = f"<{len(head)}s i I {len(mid)}s {self.value_count}d {len(tail)}s"
+        parts.append(self.template[pos:])
+        fmt += f" {len(self.template) - pos}s"
         object.__setattr__(self, "_one", struct.Struct(fmt))
-        object.__setattr__(self, "_parts", (head, mid, tail))
+        object.__setattr__(self, "_parts", tuple(parts))
+        object.__setattr__(self, "_bounds", tuple(bounds))
 
     @property
     def size(self) -> int:
         return len(self.template)
 
-    def encode(self, stamp_ns: npt.NDArray[np.int64], values: npt.NDArray[np.float64]) -> bytes:
-        """All messages concatenated (``size`` bytes each), in row order."""
+    @property
+    def value_count(self) -> int:
+        return self._bounds[-1]
+
+    def rows(
+        self, stamp_ns: npt.NDArray[np.int64], values: npt.NDArray[np.float64]
+    ) -> npt.NDArray[np.uint8]:
+        """``(n, size)`` bytes: row ``i`` is the message of ``stamp_ns[i]`` and ``values[i]``."""
         n = int(stamp_ns.shape[0])
         vals = np.ascontiguousarray(values, dtype="<f8").reshape(n, self.value_count)
+        raw = vals.view(np.uint8)
         out = np.empty((n, self.size), dtype=np.uint8)
         out[:] = np.frombuffer(self.template, dtype=np.uint8)
         sec = (stamp_ns // 1_000_000_000).astype("<i4")
@@ -58,17 +96,29 @@ class FixedLayout:
         o = self.stamp_offset
         out[:, o : o + 4] = sec.view(np.uint8).reshape(n, 4)
         out[:, o + 4 : o + 8] = nsec.view(np.uint8).reshape(n, 4)
-        v = self.values_offset
-        out[:, v : v + 8 * self.value_count] = vals.view(np.uint8).reshape(n, 8 * self.value_count)
-        return out.tobytes()
+        for (offset, count), first in zip(self.runs, self._bounds, strict=False):
+            out[:, offset : offset + 8 * count] = raw[:, 8 * first : 8 * (first + count)]
+        return out
+
+    def encode(self, stamp_ns: npt.NDArray[np.int64], values: npt.NDArray[np.float64]) -> bytes:
+        """All messages concatenated (``size`` bytes each), in row order."""
+        return self.rows(stamp_ns, values).tobytes()
 
     def encode_one(self, stamp_ns: int, values: Sequence[float]) -> bytes:
         """One message (the live node's path; equal bytes to :meth:`encode`)."""
         # Hot path (three messages per live sample): one precompiled Struct.pack, no
         # template copy or format string per call.
-        head, mid, tail = self._parts
         sec, nsec = divmod(stamp_ns, 1_000_000_000)
-        return self._one.pack(head, sec, nsec, mid, *values, tail)
+        parts = self._parts
+        if len(parts) == 3:  # one run of values (every output message)
+            return self._one.pack(parts[0], sec, nsec, parts[1], *values, parts[2])
+        args: list[object] = [parts[0], sec, nsec]
+        bounds = self._bounds
+        for i in range(len(self.runs)):
+            args.append(parts[i + 1])
+            args.extend(values[bounds[i] : bounds[i + 1]])
+        args.append(parts[-1])
+        return self._one.pack(*args)
 
     def split(self, data: bytes) -> list[bytes]:
         size = self.size
@@ -76,9 +126,20 @@ class FixedLayout:
 
 
 def _header(body: Writer, frame_id: str) -> int:
+    """std_msgs/Header; returns the body offset of the stamp."""
     at = body.zeros(8, 4)  # builtin_interfaces/Time: int32 sec, uint32 nanosec
     body.string(frame_id)
     return at
+
+
+def _layout(type_name: str, body: Writer, stamp: int, runs: Sequence[Run]) -> FixedLayout:
+    """Body offsets -> message offsets (after the encapsulation header)."""
+    return FixedLayout(
+        type_name,
+        body.message(),
+        HEADER_SIZE + stamp,
+        tuple((HEADER_SIZE + at, count) for at, count in runs),
+    )
 
 
 def wrench_stamped_layout(frame_id: str) -> FixedLayout:
@@ -86,18 +147,53 @@ def wrench_stamped_layout(frame_id: str) -> FixedLayout:
     body = Writer()
     stamp = _header(body, frame_id)
     values = body.zeros(8 * 6, 8)
-    return FixedLayout(WRENCH_STAMPED, body.message(), 4 + stamp, 4 + values, 6)
+    return _layout(WRENCH_STAMPED, body, stamp, [(values, 6)])
 
 
-def joint_state_layout(frame_id: str, names: Sequence[str]) -> FixedLayout:
-    """Values: the positions of ``names``; no velocities, no efforts."""
+def twist_stamped_layout(frame_id: str) -> FixedLayout:
+    """Values: linear x, y, z, angular x, y, z."""
+    body = Writer()
+    stamp = _header(body, frame_id)
+    values = body.zeros(8 * 6, 8)
+    return _layout(TWIST_STAMPED, body, stamp, [(values, 6)])
+
+
+def joint_state_layout(
+    frame_id: str, names: Sequence[str], *, velocity: bool = False
+) -> FixedLayout:
+    """Values: the positions of ``names``, then (``velocity``) their velocities; no efforts."""
     body = Writer()
     stamp = _header(body, frame_id)
     body.u32(len(names))
     for name in names:
         body.string(name)
-    body.u32(len(names))
-    values = body.zeros(8 * len(names), 8) if names else body.pos
-    body.u32(0)  # velocity
+    runs: list[Run] = []
+    for present in (True, velocity):  # position, velocity
+        count = len(names) if present else 0
+        body.u32(count)
+        if count:
+            runs.append((body.zeros(8 * count, 8), count))
     body.u32(0)  # effort
-    return FixedLayout(JOINT_STATE, body.message(), 4 + stamp, 4 + values, len(names))
+    return _layout(JOINT_STATE, body, stamp, runs)
+
+
+def imu_layout(frame_id: str, *, orientation: bool) -> FixedLayout:
+    """sensor_msgs/Imu; covariances zero ("unknown"), REP 145.
+
+    Values: with ``orientation``, the quaternion x, y, z, w, then angular velocity
+    x, y, z [rad/s] and linear acceleration x, y, z [m/s^2]; without, only the
+    last six, the quaternion left at identity and ``orientation_covariance[0] = -1``
+    (orientation not measured, as sensor_msgs/Imu's definition asks).
+    """
+    body = Writer()
+    stamp = _header(body, frame_id)
+    runs: list[Run] = []
+    quaternion = body.float64s((0.0, 0.0, 0.0, 1.0))
+    if orientation:
+        runs.append((quaternion, 4))
+    body.float64s((0.0 if orientation else -1.0, *(0.0,) * 8))
+    runs.append((body.zeros(8 * 3, 8), 3))  # angular_velocity
+    body.zeros(8 * 9, 8)
+    runs.append((body.zeros(8 * 3, 8), 3))  # linear_acceleration
+    body.zeros(8 * 9, 8)
+    return _layout(IMU, body, stamp, runs)

@@ -23,7 +23,6 @@ from collections.abc import Callable, Mapping
 from typing import Any
 
 from rclpy.node import Node
-from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 from wr_force_monitor.dashboard.state import LiveState, PublisherInfo
 from wr_force_monitor.dashboard.topics import (
@@ -32,22 +31,7 @@ from wr_force_monitor.dashboard.topics import (
     alarms_topic_of,
     parse_safety_topic,
 )
-from wr_force_monitor.ros.node import ALARM_QOS_PROFILE
-
-#: The node's own alarm QoS (reliable, transient local): a late dashboard gets the statuses.
-ALARMS_QOS = ALARM_QOS_PROFILE
-SAFETY_QOS = QoSProfile(  # type: ignore[no-untyped-call]
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-    reliability=ReliabilityPolicy.BEST_EFFORT,
-    durability=DurabilityPolicy.VOLATILE,
-)
-DIAGNOSTICS_QOS = QoSProfile(  # type: ignore[no-untyped-call]
-    history=HistoryPolicy.KEEP_LAST,
-    depth=10,
-    reliability=ReliabilityPolicy.RELIABLE,
-    durability=DurabilityPolicy.VOLATILE,
-)
+from wr_force_monitor.ros.dashboard_qos import ALARMS_QOS, DIAGNOSTICS_QOS, SAFETY_QOS
 
 
 class DashboardSource(Node):

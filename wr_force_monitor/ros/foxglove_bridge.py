@@ -25,7 +25,7 @@ from rclpy.node import Node
 from wr_force_monitor.bag.definitions import full_message_definition, message_class
 from wr_force_monitor.dashboard.topics import DIAGNOSTICS_TOPIC, alarms_topic_of
 from wr_force_monitor.errors import ConfigError
-from wr_force_monitor.ros.dashboard_source import ALARMS_QOS, DIAGNOSTICS_QOS, SAFETY_QOS
+from wr_force_monitor.ros.dashboard_qos import ALARMS_QOS, DIAGNOSTICS_QOS, SAFETY_QOS
 
 FOXGLOVE_HOST = "127.0.0.1"
 

@@ -21,7 +21,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 
-from wr_force_monitor.sim.runner import prepare, run_blocks, simulate  # noqa: E402
+from wr_force_monitor.sim.recording import simulate  # noqa: E402
+from wr_force_monitor.sim.runner import prepare, run_blocks  # noqa: E402
 from wr_force_monitor.sim.scenario import load_scenario  # noqa: E402
 
 VEHICLE = ROOT / "config" / "ita_tram_reference_model.yaml"

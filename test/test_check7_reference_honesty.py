@@ -20,7 +20,7 @@ from wr_force_monitor.config.params import load_params
 from wr_force_monitor.evaluation.calibration import calibrate
 from wr_force_monitor.evaluation.compare import evaluate_run
 from wr_force_monitor.evaluation.runs import load_mcap_run
-from wr_force_monitor.sim.runner import simulate
+from wr_force_monitor.sim.recording import simulate
 from wr_force_monitor.sim.scenario import parse_scenario
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -5,6 +5,8 @@ Every part of the package (a folder, or a top-level module) is listed in
 (and to docs/architecture.md) before it can be used. Imports inside functions
 count as much as module-level ones, except where :data:`LAZY_ONLY` allows a
 third-party package only inside functions (an optional feature of that part).
+No module imports itself back through others (:func:`import_cycles`): lazy and
+``TYPE_CHECKING`` imports count, so a cycle cannot hide inside a function.
 """
 
 from __future__ import annotations
@@ -112,10 +114,6 @@ THIRD_PARTY: dict[str, set[str]] = {
 LAZY_ONLY: set[tuple[str, str]] = {
     # rclpy's serializer for message objects a caller hands over (a real ROS install has it)
     ("bag", "rclpy"),
-    # the reference model's message templates are serialized once by rclpy (TODO: shared encoder)
-    ("sim", "rclpy"),
-    ("sim", "geometry_msgs"),
-    ("sim", "sensor_msgs"),
     # the dashboard's optional Foxglove WebSocket server (the `dashboard` extra)
     ("ros", "foxglove"),
 }
@@ -126,6 +124,7 @@ class Import:
     file: str  # relative to the package
     module: str
     top_level: bool
+    names: tuple[str, ...] = ()  # ``from module import names``
 
 
 def _part(rel: Path) -> str:
@@ -140,13 +139,14 @@ def _imports() -> dict[str, list[Import]]:
         top = {id(n) for n in tree.body}
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-                modules = [node.module]
+                modules = [(node.module, tuple(a.name for a in node.names))]
             elif isinstance(node, ast.Import):
-                modules = [a.name for a in node.names]
+                modules = [(a.name, ()) for a in node.names]
             else:
                 continue
-            for m in modules:
-                found.setdefault(_part(rel), []).append(Import(str(rel), m, id(node) in top))
+            for m, names in modules:
+                imp = Import(str(rel), m, id(node) in top, names)
+                found.setdefault(_part(rel), []).append(imp)
     return found
 
 
@@ -233,6 +233,61 @@ def third_party_breaches(part: str, imports: list[Import]) -> list[str]:
     return bad
 
 
+def _module_name(file: str) -> str:
+    """``sim/runner.py`` -> ``wr_force_monitor.sim.runner``; a package is its ``__init__``."""
+    parts = ["wr_force_monitor", *Path(file).with_suffix("").parts]
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def module_graph(imports: list[Import]) -> dict[str, set[str]]:
+    """Module -> the package's modules it imports (``from pkg import module`` included)."""
+    modules = {_module_name(imp.file) for imp in imports}
+    graph: dict[str, set[str]] = {m: set() for m in modules}
+
+    def resolve(name: str) -> str | None:
+        while name and name not in modules:
+            name = name.rpartition(".")[0]
+        return name or None
+
+    for imp in imports:
+        if imp.module.split(".")[0] != "wr_force_monitor":
+            continue
+        source = _module_name(imp.file)
+        for target in [f"{imp.module}.{n}" for n in imp.names] or [imp.module]:
+            found = resolve(target)
+            if found is not None and found != source:
+                graph[source].add(found)
+    return graph
+
+
+def import_cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The strongly connected components of more than one module (Tarjan), sorted."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    cycles: list[list[str]] = []
+
+    def visit(v: str) -> None:
+        index[v] = low[v] = len(index)
+        stack.append(v)
+        for w in sorted(graph.get(v, ())):
+            if w not in index:
+                visit(w)
+                low[v] = min(low[v], low[w])
+            elif w in stack:
+                low[v] = min(low[v], index[w])
+        if low[v] == index[v]:
+            component = stack[stack.index(v) :]
+            del stack[stack.index(v) :]
+            if len(component) > 1:
+                cycles.append(sorted(component))
+
+    for v in sorted(graph):
+        if v not in index:
+            visit(v)
+    return sorted(cycles)
+
+
 def test_every_part_is_listed() -> None:
     assert set(IMPORTS) <= set(MAY_IMPORT), "a new part: add it to MAY_IMPORT and the docs"
     assert set(MAY_IMPORT) == set(THIRD_PARTY)
@@ -254,7 +309,7 @@ def test_ros_is_needed_only_by_ros() -> None:
     """The folder says what needs ROS: only ros/ may import rclpy and the message packages."""
     for part, packages in THIRD_PARTY.items():
         assert part == "ros" or not packages & set(ROS), part
-    assert {p for p, pkg in LAZY_ONLY if pkg in ROS} <= {"bag", "sim"}
+    assert {p for p, pkg in LAZY_ONLY if pkg in ROS} <= {"bag"}
 
 
 def test_node_logic_needs_neither_matplotlib_nor_numba() -> None:
@@ -300,3 +355,27 @@ def test_the_dashboard_serves_without_rclpy_in_the_process() -> None:
 def test_only_the_fleet_needs_dask() -> None:
     for part, packages in THIRD_PARTY.items():
         assert part == "fleet" or not packages & {"dask", "distributed"}, part
+
+
+def test_no_module_imports_itself_back() -> None:
+    """No import cycle, lazy or not: integrating (sim.runner) and recording
+    (sim.recording, sim.messages) used to import each other."""
+    graph = module_graph([imp for found in IMPORTS.values() for imp in found])
+    assert "wr_force_monitor.sim.messages" in graph["wr_force_monitor.sim.recording"]
+    assert import_cycles(graph) == []
+
+
+def test_the_cycle_check_finds_a_cycle() -> None:
+    """The checker itself: a lazy ``from pkg import module`` closes a cycle, a chain does not."""
+    imports = [
+        Import("sim/runner.py", "wr_force_monitor.sim", False, ("messages",)),
+        Import("sim/messages.py", "wr_force_monitor.sim.runner", True, ("SampleBlock",)),
+        Import("sim/recording.py", "wr_force_monitor.sim.runner", True, ("prepare",)),
+        Import("sim/recording.py", "numpy", True),
+    ]
+    graph = module_graph(imports)
+    assert graph["wr_force_monitor.sim.runner"] == {"wr_force_monitor.sim.messages"}
+    assert import_cycles(graph) == [
+        ["wr_force_monitor.sim.messages", "wr_force_monitor.sim.runner"]
+    ]
+    assert import_cycles(module_graph(imports[1:])) == []

@@ -147,7 +147,7 @@ class Fleet:
 
 @pytest.fixture(scope="session")
 def fleet(tmp_path_factory: pytest.TempPathFactory) -> Fleet:
-    from wr_force_monitor.sim.runner import simulate
+    from wr_force_monitor.sim.recording import simulate
 
     raw = tmp_path_factory.mktemp("fleet_raw")
     folder = tmp_path_factory.mktemp("fleet")

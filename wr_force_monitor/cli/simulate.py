@@ -61,7 +61,7 @@ def register(sub: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.sim.runner import simulate
+    from wr_force_monitor.sim.recording import simulate
     from wr_force_monitor.sim.scenario import load_scenario
 
     check_duration(args)

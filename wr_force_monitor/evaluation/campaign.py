@@ -183,7 +183,7 @@ def model_source_sha256() -> str:
 
 def simulator_available() -> bool:
     try:
-        import wr_force_monitor.sim.runner
+        import wr_force_monitor.sim.recording
         import wr_force_monitor.sim.scenario  # noqa: F401
     except ImportError:
         return False
@@ -198,7 +198,7 @@ def _sim_spec(
     vehicle_text: str,
     progress: bool,
 ) -> RunSpec:
-    from wr_force_monitor.sim.runner import simulate, versions
+    from wr_force_monitor.sim.recording import simulate, versions
 
     version = repr(sorted(versions().items())) + model_source_sha256()
     make = functools.partial(simulate, scenario, vehicle_path, progress=progress)

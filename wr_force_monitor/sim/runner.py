@@ -1,25 +1,22 @@
-"""Run a scenario on the reference vehicle; collect samples or stream them to MCAP.
+"""Run a scenario on the reference vehicle: integrate and yield blocks of samples.
 
-:func:`run_scenario` drives the integrator and yields blocks of samples at the
-sensor rate (sensors and truth); :func:`simulate` writes those blocks to an
-MCAP recording as they come (topics of docs/interface.md plus truth
-topics), so a killed run leaves a readable file up to its last chunk.
+:func:`prepare` builds a run up to its first step, :func:`run_blocks` drives the
+integrator and yields blocks of samples at the sensor rate (sensors and truth),
+:func:`run_in_memory` keeps them all. Writing them to a recording is
+:mod:`wr_force_monitor.sim.recording`'s (this module never imports bag/).
 """
 
 from __future__ import annotations
 
-import platform
 import time
 from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from wr_force_monitor import __version__
-from wr_force_monitor.progress import Progress
 from wr_force_monitor.sim.bodies import Assembly, build_assembly
 from wr_force_monitor.sim.contact_geometry import FLANGE
 from wr_force_monitor.sim.equations import Evaluation, VehicleEquations
@@ -35,7 +32,6 @@ from wr_force_monitor.sim.truth import CONTACT_FIELDS, truth_block, truth_names
 from wr_force_monitor.sim.vehicle_model import (
     ReferenceVehicle,
     load_reference_vehicle,
-    reference_blocks,
 )
 
 FloatArray = NDArray[np.float64]
@@ -80,23 +76,6 @@ class RunStop:
             f"run stopped at t = {self.time_s:.3f} s: {self.reason} of the {wheel} at chainage "
             f"{self.chainage_m:.2f} m ({self.detail})"
         )
-
-
-@dataclass
-class RunSummary:
-    scenario: str
-    output_path: str | None
-    simulated_s: float
-    wall_s: float
-    step_s: float
-    samples: int
-    messages: int = 0
-    peaks: dict[str, float] = field(default_factory=dict)
-    stop: RunStop | None = None
-
-    @property
-    def real_time_factor(self) -> float:
-        return self.simulated_s / self.wall_s if self.wall_s > 0 else float("inf")
 
 
 @dataclass
@@ -495,85 +474,3 @@ def run_in_memory(scenario: Scenario, vehicle_path: str | Path, **kwargs: Any) -
         track=np.concatenate([b.track for b in blocks]),
         wall_s=time.perf_counter() - t0,
     )
-
-
-def versions() -> dict[str, str]:
-    import scipy
-
-    return {
-        "wr_force_monitor": __version__,
-        "python": platform.python_version(),
-        "numpy": np.__version__,
-        "scipy": scipy.__version__,
-        "model": "wr_force_monitor.sim reference model (docs/reference-model.md)",
-    }
-
-
-def simulate(
-    scenario: Scenario,
-    vehicle_path: str | Path,
-    output_path: str | Path,
-    progress: bool = True,
-    duration_s: float | None = None,
-) -> RunSummary:
-    """Simulate ``scenario`` and write the recording ``output_path`` (MCAP)."""
-    from wr_force_monitor.bag.writer import BagWriter
-    from wr_force_monitor.sim.messages import MessageWriter
-
-    t0 = time.perf_counter()
-    sim = prepare(scenario, vehicle_path, duration_s=duration_s)
-    vehicle_text = reference_blocks(vehicle_path).canonical_text()
-    metadata = {
-        "scenario": {"name": scenario.name, "yaml": scenario.text, "source": scenario.source},
-        "vehicle": {"path": str(vehicle_path), "yaml": vehicle_text, "topology": scenario.topology},
-        "versions": versions(),
-    }
-    bar = Progress(round(sim.duration_s, 3), scenario.name, "sim s", enabled=progress)
-    peaks: dict[str, float] = {}
-    samples = 0
-    with BagWriter(output_path, compression="zstd", chunk_size=1 << 20, metadata=metadata) as bag:
-        mw = MessageWriter(bag, sim)
-        try:
-            for block in run_blocks(sim, bar.update if progress else None):
-                mw.write_block(block)
-                samples += block.t.shape[0]
-                _update_peaks(peaks, sim, block)
-        finally:
-            bar.close()
-        messages = mw.count
-        bag.add_metadata("run_end", _run_end(sim))
-    wall = time.perf_counter() - t0
-    return RunSummary(
-        scenario=scenario.name,
-        output_path=str(output_path),
-        simulated_s=sim.state.t if sim.stop is not None else sim.duration_s,
-        wall_s=wall,
-        step_s=sim.integrator.dt,
-        samples=samples,
-        messages=messages,
-        peaks=peaks,
-        stop=sim.stop,
-    )
-
-
-def _run_end(sim: Simulation) -> dict[str, str]:
-    """The ``run_end`` metadata record: completed, or stopped and why."""
-    stop = sim.stop
-    if stop is None:
-        return {"status": "completed", "simulated_s": f"{sim.duration_s:.6f}"}
-    return {
-        "status": "stopped",
-        "reason": stop.reason,
-        "wheelset": stop.wheelset,
-        "side": stop.side,
-        "time_s": f"{stop.time_s:.6f}",
-        "chainage_m": f"{stop.chainage_m:.3f}",
-        "message": stop.message,
-    }
-
-
-def _update_peaks(peaks: dict[str, float], sim: Simulation, block: SampleBlock) -> None:
-    for name in ("Q_left", "Q_right", "Y_left", "Y_right"):
-        cols = [i for i, n in enumerate(sim.truth_names) if n.endswith("." + name)]
-        val = float(np.max(np.abs(block.truth[:, cols]))) if block.truth.size else 0.0
-        peaks[f"max_abs_{name}_n"] = max(peaks.get(f"max_abs_{name}_n", 0.0), val)

@@ -379,3 +379,47 @@ def test_the_cycle_check_finds_a_cycle() -> None:
         ["wr_force_monitor.sim.messages", "wr_force_monitor.sim.runner"]
     ]
     assert import_cycles(module_graph(imports[1:])) == []
+
+
+def environment_writes(tree: ast.AST) -> list[int]:
+    """Lines that change ``os.environ`` (assignment, ``del``, a mutating method, putenv)."""
+
+    def is_environ(node: ast.AST) -> bool:
+        return isinstance(node, ast.Attribute) and node.attr == "environ"
+
+    lines = []
+    for node in ast.walk(tree):
+        targets: list[ast.AST] = []
+        if isinstance(node, ast.Assign | ast.AugAssign | ast.Delete):
+            targets = node.targets if isinstance(node, ast.Assign | ast.Delete) else [node.target]
+        if any(isinstance(t, ast.Subscript) and is_environ(t.value) for t in targets):
+            lines.append(node.lineno)
+        elif isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
+            f = node.func
+            mutating = {"setdefault", "update", "pop", "popitem", "clear"}
+            if (is_environ(f.value) and f.attr in mutating) or f.attr in ("putenv", "unsetenv"):
+                lines.append(node.lineno)
+    return sorted(lines)
+
+
+def test_library_code_leaves_the_environment_alone() -> None:
+    """No module sets AMENT_PREFIX_PATH (or anything else): the message definitions and the
+    package's files are searched in config.files.prefixes() (AMENT_PREFIX_PATH, then sys.prefix)."""
+    bad = [
+        f"{path.relative_to(PKG)}:{line}"
+        for path in sorted(PKG.rglob("*.py"))
+        for line in environment_writes(ast.parse(path.read_text()))
+    ]
+    assert not bad
+
+
+def test_the_environment_check_finds_a_write() -> None:
+    code = (
+        "import os\n"
+        "os.environ.setdefault('AMENT_PREFIX_PATH', '/x')\n"
+        "os.environ['A'] = 'b'\n"
+        "value = os.environ.get('A')\n"
+        "del os.environ['A']\n"
+        "os.putenv('B', 'c')\n"
+    )
+    assert environment_writes(ast.parse(code)) == [2, 3, 5, 6]

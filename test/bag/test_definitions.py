@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+import textwrap
 from pathlib import Path
 
 import pytest
@@ -129,3 +133,37 @@ def test_definitions_fall_back_to_the_interpreters_prefix(
     finally:
         definitions._msg_text.cache_clear()
         definitions.full_message_definition.cache_clear()
+
+
+def test_a_recording_round_trips_without_ament_prefix_path(tmp_path: Path) -> None:
+    """In a venv, nothing needs AMENT_PREFIX_PATH: definitions are found under sys.prefix
+    (config.files.prefixes), message classes are imported as Python modules; and the
+    package leaves the process environment as it found it."""
+    code = textwrap.dedent(
+        """
+        import os, sys
+        from sensor_msgs.msg import Imu
+        from wr_force_monitor.bag.reader import BagReader
+        from wr_force_monitor.bag.writer import BagWriter
+        m = Imu()
+        m.linear_acceleration.z = 9.81
+        with BagWriter(sys.argv[1]) as w:
+            w.write("/imu", m, 1_000)
+        with BagReader(sys.argv[1]) as r:
+            assert r.schema_text("sensor_msgs/msg/Imu").startswith("# This is a message")
+            (got,) = [x.msg.linear_acceleration.z for x in r.messages()]
+        assert got == 9.81, got
+        assert "AMENT_PREFIX_PATH" not in os.environ
+        print("ok")
+        """
+    )
+    env = {k: v for k, v in os.environ.items() if k != "AMENT_PREFIX_PATH"}
+    out = subprocess.run(
+        [sys.executable, "-c", code, str(tmp_path / "imu.mcap")],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+        check=False,
+    )
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr

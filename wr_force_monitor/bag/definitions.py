@@ -155,9 +155,12 @@ def type_description_hash(type_name: str) -> str:
 
 @cache
 def message_class(type_name: str) -> Any:
-    """The rclpy message class of ``pkg/msg/Type``."""
+    """The rclpy message class of ``pkg/msg/Type``.
+
+    The generated module is imported as any Python module (sys.path): it needs no
+    AMENT_PREFIX_PATH, and this package never sets it (test/bag/test_definitions.py).
+    """
     package, name = split_type_name(type_name)
-    os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
     try:
         module = importlib.import_module(f"{package}.msg")
         return getattr(module, name)

@@ -48,8 +48,6 @@ def register(subparsers: Any) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from wr_force_monitor.evaluation import workflow
-
-    workflow.ensure_ament_prefix()
     from wr_force_monitor.evaluation.calibration import fit_table
     from wr_force_monitor.evaluation.csv_import import load_csv_map
 

@@ -46,10 +46,8 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.evaluation import workflow
-
-    workflow.ensure_ament_prefix()
     from wr_force_monitor.errors import InputDataError
+    from wr_force_monitor.evaluation import workflow
     from wr_force_monitor.evaluation.coverage import coverage_table, pooled, run_coverage
 
     if not args.skip_start_s >= 0.0:

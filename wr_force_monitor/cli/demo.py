@@ -91,9 +91,7 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.evaluation import workflow
 
-    workflow.ensure_ament_prefix()
     from wr_force_monitor.errors import InputDataError
     from wr_force_monitor.evaluation.campaign import (
         ROLES,

@@ -52,10 +52,8 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from wr_force_monitor.evaluation import workflow
-
-    workflow.ensure_ament_prefix()
     from wr_force_monitor.errors import InputDataError
+    from wr_force_monitor.evaluation import workflow
     from wr_force_monitor.evaluation.compare import write_json
     from wr_force_monitor.evaluation.csv_import import load_csv_map
     from wr_force_monitor.evaluation.tables import format_tables

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import os
 import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -20,11 +19,6 @@ from wr_force_monitor.evaluation.csv_import import CsvMap
 from wr_force_monitor.evaluation.runs import RunData
 from wr_force_monitor.evaluation.sources import load_runs
 from wr_force_monitor.progress import progress_iter
-
-
-def ensure_ament_prefix() -> None:
-    """Message packages inside a venv are found through AMENT_PREFIX_PATH (set it when unset)."""
-    os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 
 
 def calibrated_yaml(result: CalibrationResult, base_path: Path) -> str:

@@ -91,7 +91,6 @@ def register(subparsers: Any) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-
     from wr_force_monitor.errors import InputDataError
     from wr_force_monitor.evaluation.campaign import (
         ROLES,

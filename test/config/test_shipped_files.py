@@ -26,8 +26,13 @@ def test_the_default_is_calibrated_for_its_own_vehicle() -> None:
     p = load_params(SHIPPED)
     assert p.provenance is not None and p.provenance.coefficients == CALIBRATED
     assert p.provenance.vehicle_sha256 == vehicle_sha256(p.vehicle)
-    assert len(p.provenance.calibrated_on) >= 10  # the demo's calibration grid
-    assert all(r.startswith("grid_") for r in p.provenance.calibrated_on)
+    from wr_force_monitor.evaluation.campaign import campaign_scenarios
+
+    runs = campaign_scenarios(ROOT / "config" / "campaign", ROOT / "config" / "scenarios")
+    calibration = {sc.name for sc, role, _ in runs if role == "calibration"}
+    # the demo's calibration runs and no other (no validation or test run among them)
+    assert set(p.provenance.calibrated_on) == calibration
+    assert len(p.provenance.calibrated_on) == len(calibration) == 59
     assert p.coefficient_warning() is None
 
 

@@ -54,15 +54,11 @@ CPU_FIELDS = ("user", "system", "children_user", "children_system")
 
 def warm_cluster(workers: int) -> tuple[object, object]:
     """A LocalCluster of ``workers`` single-thread processes with the package imported."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
-    cluster = LocalCluster(
-        n_workers=workers,
-        threads_per_worker=1,
-        processes=True,
-        dashboard_address=None,
-        silence_logs=40,
-    )
+    from wr_force_monitor.fleet.cluster import local_cluster
+
+    cluster = local_cluster(workers)
     client = Client(cluster)
     client.run(_import_the_package)
     return cluster, client

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Callable
+from typing import Any
 
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.errors import InputDataError
@@ -35,6 +36,20 @@ def default_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def local_cluster(workers: int) -> Any:
+    """The LocalCluster the fleet job starts: ``workers`` single-thread processes, no
+    dashboard, only the workers' errors logged (a ``distributed.LocalCluster``)."""
+    from distributed import LocalCluster
+
+    return LocalCluster(
+        n_workers=workers,
+        threads_per_worker=1,
+        processes=True,
+        dashboard_address=None,
+        silence_logs=40,
+    )
+
+
 def run_on_dask(
     todo: list[tuple[str, str]],
     params: MonitorParams,
@@ -46,19 +61,13 @@ def run_on_dask(
 ) -> None:
     """Process ``(path, content hash)`` pairs on Dask; ``finished`` gets each result."""
     import dask
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, as_completed
 
     cluster = None
     with dask.config.set({"distributed.worker.daemon": False, "logging.distributed": "error"}):
         try:
             if scheduler is None:
-                cluster = LocalCluster(
-                    n_workers=workers,
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    silence_logs=40,
-                )
+                cluster = local_cluster(workers)
                 client = Client(cluster)
             else:
                 client = Client(scheduler, timeout=30)

@@ -12,6 +12,7 @@ Everything is seeded; nothing here depends on the reference model.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -63,12 +64,13 @@ GRID = (
 )
 
 
-def write_params(path: Path, **changes: Any) -> Path:
-    """A two-wheelset copy of config/ita_tram.yaml (50 Hz), with ``changes`` merged at the top."""
+def write_params(path: Path, *, wheelsets: Sequence[str] = WHEELSETS, **changes: Any) -> Path:
+    """A copy of the base file (50 Hz) listing ``wheelsets`` of its tram (default: the two
+    of one bogie), with ``changes`` merged at the top."""
     m = original_mapping(BASE_YAML)
     veh = m["vehicle"]
-    veh["wheelset_ids"] = list(WHEELSETS)
-    veh["wheelsets"] = {w: veh["wheelsets"][w] for w in WHEELSETS}
+    veh["wheelset_ids"] = list(wheelsets)
+    veh["wheelsets"] = {w: veh["wheelsets"][w] for w in wheelsets}
     m["inputs"]["nominal_rate_hz"] = RATE_HZ
     for key, value in changes.items():
         m[key] = {**m.get(key, {}), **value}

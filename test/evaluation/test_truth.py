@@ -39,29 +39,14 @@ def test_recording_without_truth_is_refused(grid: Grid, tmp_path: Path) -> None:
         load_mcap_run(path, grid.params)
 
 
-def _params_with_wheelsets(tmp_path: Path, ids: list[str]) -> Path:
-    """The synthetic parameter file (50 Hz) listing ``ids`` of config/ita_tram.yaml's tram."""
-    import yaml
-
-    from wr_force_monitor.config.params import original_mapping
-    from wr_force_monitor.interface import NODE_NAME
-
-    m = original_mapping(syn.BASE_YAML)
-    veh = m["vehicle"]
-    veh["wheelset_ids"] = ids
-    veh["wheelsets"] = {w: veh["wheelsets"][w] for w in ids}
-    m["inputs"]["nominal_rate_hz"] = syn.RATE_HZ
-    path = tmp_path / f"params_{len(ids)}.yaml"
-    path.write_text(yaml.safe_dump({NODE_NAME: {"ros__parameters": m}}, sort_keys=False))
-    return path
-
-
 def test_a_run_of_fewer_wheelsets_is_read_for_those_with_truth(grid: Grid, tmp_path: Path) -> None:
     """A recording of two wheelsets (the reference model's one-bogie set-up) read with the
     six-wheelset tram file: ws1 and ws2, the same samples as with the two-wheelset file."""
     from wr_force_monitor.config.params import load_params
 
-    tram = load_params(_params_with_wheelsets(tmp_path, [f"ws{i}" for i in range(1, 7)]))
+    tram = load_params(
+        syn.write_params(tmp_path / "tram.yaml", wheelsets=[f"ws{i}" for i in range(1, 7)])
+    )
     run = load_mcap_run(grid.runs[1], tram)
     assert list(run.recording.signals) == ["ws1", "ws2"] and list(run.truth) == ["ws1", "ws2"]
     two = load_mcap_run(grid.runs[1], grid.params)
@@ -73,7 +58,7 @@ def test_a_run_of_fewer_wheelsets_is_read_for_those_with_truth(grid: Grid, tmp_p
 def test_a_truth_wheelset_the_file_does_not_list_is_refused(grid: Grid, tmp_path: Path) -> None:
     from wr_force_monitor.config.params import load_params
 
-    one = load_params(_params_with_wheelsets(tmp_path, ["ws1"]))
+    one = load_params(syn.write_params(tmp_path / "one.yaml", wheelsets=["ws1"]))
     with pytest.raises(
         InputDataError, match=r"g15_89.mcap: has truth of wheelset\(s\) ws2 that the parameter file"
     ):

@@ -338,3 +338,52 @@ def test_a_sensor_offset_beyond_its_limit_is_reported(params: MonitorParams) -> 
     # H: 2 Kpy (0.8 - 0.5 held) mm = 3 kN of the 8 kN offset remains, the rest is zeroed
     h = vec[-100:, FIELD_INDEX["H"]]  # after 1 s of zeroing
     assert np.mean(h) == pytest.approx(2 * 5e6 * 3e-4, rel=0.05)
+
+
+@pytest.mark.parametrize("rate_hz", [10.0, 25.0])
+def test_live_equals_batch_at_a_rate_other_than_the_declared(
+    params: MonitorParams, tmp_path: Path, rate_hz: float
+) -> None:
+    """The file declares 100 Hz; both paths measure the rate and design the same filters."""
+    assert params.inputs.nominal_rate_hz == 100.0
+    messages = sensor_messages(params, 150, rate_hz=rate_hz, seed=11)
+    rec, batch = estimate_file(write_bag(tmp_path / "in.mcap", messages), params)
+    _, live = run_live(params, messages)
+    for wid, e in batch.items():
+        assert rec.sample_period_ns[wid] == round(1e9 / rate_hz)
+        ok = e.valid & rec.complete[wid]
+        stamps, values = by_wheelset(live, wid)
+        assert np.array_equal(stamps, rec.stamp_ns[wid][ok])  # the held ones included
+        np.testing.assert_allclose(values[:, FIELD_INDEX["Q_L"]], e.Q_L[ok], rtol=1e-12)
+        np.testing.assert_allclose(values[:, FIELD_INDEX["Y_R"]], e.Y_R[ok], rtol=1e-9, atol=1e-9)
+        np.testing.assert_allclose(
+            values[:, FIELD_INDEX["curvature_1_per_m"]],
+            rec.signals[wid].curvature[ok],
+            rtol=1e-12,
+            atol=1e-15,
+        )
+
+
+def test_the_filters_follow_the_measured_rate(
+    params: MonitorParams, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """At 10 Hz the onboard curvature follows the curve as at 100 Hz; designed for the
+    declared 100 Hz (the rule bypassed) it lags the curve entry by seconds."""
+    from test.live.synthetic import curvature_at
+    from wr_force_monitor.offline import inputs
+
+    def error(rate_hz: float) -> float:
+        n = round(18.0 * rate_hz)  # 18 s at 8 m/s: the whole curve
+        bag = write_bag(tmp_path / f"r{rate_hz}.mcap", sensor_messages(params, n, rate_hz=rate_hz))
+        rec, _ = estimate_file(bag, params)
+        ws = params.vehicle.wheelset("ws1")
+        sig = rec.signals["ws1"]
+        s = 8.0 * sig.t_s  # the generator's front position, 8 m/s
+        truth = np.array([curvature_at(x - ws.position_m) for x in s])
+        return float(np.sqrt(np.mean((sig.curvature - truth) ** 2)))
+
+    at_100, at_10 = error(100.0), error(10.0)
+    monkeypatch.setattr(inputs, "sample_period_ns", lambda stamps, declared: declared)
+    at_10_declared = error(10.0)
+    assert at_10 < 1.5 * at_100
+    assert at_10_declared > 2.0 * at_10

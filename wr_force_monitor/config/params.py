@@ -37,6 +37,7 @@ from wr_force_monitor.core.distribution import (
 from wr_force_monitor.core.estimator import ConditioningParams, EstimatorParams
 from wr_force_monitor.core.offsets import ZeroingParams
 from wr_force_monitor.core.safety import STANDARD_LIMITS, SafetyParams
+from wr_force_monitor.core.sample_period import declared_period_ns, rate_hz
 from wr_force_monitor.core.surrogate import BASIS_TERMS, LinearModel
 from wr_force_monitor.core.track_estimation import OnboardTrackParams
 from wr_force_monitor.core.uncertainty import (
@@ -167,6 +168,23 @@ def wheelset_topics(
         right_imu=resolve(ip.topic(ip.axlebox_right_imu_topic, wheelset_id, ws.bogie), namespace),
         deflection=resolve(ip.topic(ip.deflection_topic, wheelset_id, ws.bogie), namespace),
         bogie_imu=resolve(ip.topic(ip.bogie_imu_topic, wheelset_id, ws.bogie), namespace),
+    )
+
+
+def at_sample_period(params: MonitorParams, period_ns: int) -> MonitorParams:
+    """``params`` with its filters designed for ``period_ns`` (core/sample_period.py).
+
+    ``inputs.nominal_rate_hz`` and the estimator's conditioning carry the rate of
+    the samples the filters will see; the same object when it is the declared one.
+    """
+    if period_ns == declared_period_ns(params.inputs.nominal_rate_hz):
+        return params
+    rate = rate_hz(period_ns)
+    est = params.estimator
+    return replace(
+        params,
+        inputs=replace(params.inputs, nominal_rate_hz=rate),
+        estimator=replace(est, conditioning=replace(est.conditioning, nominal_rate_hz=rate)),
     )
 
 

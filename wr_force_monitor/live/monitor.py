@@ -29,6 +29,7 @@ from wr_force_monitor.cdr.inputs import (
 from wr_force_monitor.config.params import MonitorParams, wheelset_topics
 from wr_force_monitor.config.track_file import TrackGeometryFile
 from wr_force_monitor.core.safety import STALE, SafetyParams
+from wr_force_monitor.core.sample_period import rate_hz
 from wr_force_monitor.interface import (
     RUN_DIRECTION_KEY,
     RUN_START_CHAINAGE_KEY,
@@ -284,25 +285,27 @@ class MonitorCore:
     ) -> list[SampleResult]:
         wid = st.wheelset_id
         out: list[SampleResult] = []
+        pl = st.pipeline
         for m in matched:
             if not m.complete:
                 st.last_missing = m.missing
-            r = st.pipeline.process(m, now_ns)
-            e = r.estimate
-            if not (m.complete and e.valid):
-                continue  # invalid rows advance the filters like replay's NaN rows; no numbers
-            pl = st.pipeline
-            values = safety_values(e, r.curvature, r.cant_angle, pl.limits, pl.safety, self.params)
-            level = e.safety.level
-            changed = level != st.level
-            st.level, st.last_values, st.stamp_ns = level, values, m.stamp_ns
-            st.published += 1
-            status = self._status(wid) if changed else None
-            out.append(
-                SampleResult(
-                    wid, m.stamp_ns, e.Q_L, e.Q_R, e.Y_L, e.Y_R, values, level, changed, status
+            for r in pl.process(m, now_ns):  # one, or none while the first are held
+                e = r.estimate
+                if not (r.complete and e.valid):
+                    continue  # invalid rows advance the filters like replay's NaN rows
+                values = safety_values(
+                    e, r.curvature, r.cant_angle, pl.limits, pl.safety, self.params
                 )
-            )
+                level = e.safety.level
+                changed = level != st.level
+                st.level, st.last_values, st.stamp_ns = level, values, r.stamp_ns
+                st.published += 1
+                status = self._status(wid) if changed else None
+                out.append(
+                    SampleResult(
+                        wid, r.stamp_ns, e.Q_L, e.Q_R, e.Y_L, e.Y_R, values, level, changed, status
+                    )
+                )
         return out
 
     # -- time ----------------------------------------------------------------
@@ -411,6 +414,9 @@ class MonitorCore:
             keys += [(f"{label}.{kind}", str(chk.bad[kind])) for kind in BAD_KINDS]
         keys.append(("samples_incomplete", str(st.pipeline.incomplete)))
         keys.append(("samples_published", str(st.published)))
+        # the rate the filters are designed for (core/sample_period.py; the declared
+        # inputs.nominal_rate_hz until the first samples have measured it)
+        keys.append(("sample_rate_hz", f"{rate_hz(st.pipeline.sample_period_ns):.6g}"))
         return keys
 
     @property

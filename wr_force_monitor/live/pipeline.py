@@ -9,7 +9,10 @@ followed by the batch estimator), one sample at a time:
 - curvature and cant: the track-geometry file at the chainage, or the
   onboard estimate (:class:`OnboardTrackStream`);
 - the estimator: :class:`~wr_force_monitor.core.estimator.StreamingEstimator`
-  with the distance passed explicitly.
+  with the distance passed explicitly;
+- the filters designed for the wheelset's measured sample period
+  (:mod:`wr_force_monitor.core.sample_period`): its first samples are held
+  until the period is known.
 
 Staleness is judged here too, on receive times passed in by the caller.
 """
@@ -21,10 +24,15 @@ from typing import NamedTuple
 
 import numpy as np
 
-from wr_force_monitor.config.params import MonitorParams, onboard_track_params
+from wr_force_monitor.config.params import MonitorParams, at_sample_period, onboard_track_params
 from wr_force_monitor.config.track_file import TrackGeometryFile
 from wr_force_monitor.core.estimator import SampleEstimate, StreamingEstimator, limits_for
 from wr_force_monitor.core.safety import SafetyParams
+from wr_force_monitor.core.sample_period import (
+    PERIOD_INTERVALS,
+    declared_period_ns,
+    sample_period_ns,
+)
 from wr_force_monitor.core.track_estimation import DistanceStream, OnboardTrackStream
 from wr_force_monitor.live.matching import MatchedSample
 
@@ -38,6 +46,7 @@ class PipelineOutput(NamedTuple):
     estimate: SampleEstimate
     curvature: float
     cant_angle: float
+    complete: bool  # every input topic had a sample for the stamp
 
 
 class WheelsetPipeline:
@@ -52,13 +61,14 @@ class WheelsetPipeline:
         self.params = params
         self.wheelset_id = wheelset_id
         self.wheelset = params.vehicle.wheelset(wheelset_id)
-        self.estimator = StreamingEstimator(params.estimator, wheelset_id)
         self.track_file = track_file
-        self._track = OnboardTrackStream(onboard_track_params(params))
+        self._declared_ns = declared_period_ns(params.inputs.nominal_rate_hz)
+        #: the samples held until the sample period is measured (None once it is)
+        self._held: list[tuple[MatchedSample, int]] | None = []
+        self._design(self._declared_ns)
         self._distance = DistanceStream()
         self._t0_ns: int | None = None
         self._last_stamp_ns = 0
-        self._period_ns = round(1e9 / params.inputs.nominal_rate_hz)
         self._sensor_rates = params.inputs.deflection_rates == "sensor"
         self.safety = params.estimator.safety
         self.limits = limits_for(params.vehicle, wheelset_id, self.safety)
@@ -67,13 +77,43 @@ class WheelsetPipeline:
         self.samples = 0
         self.incomplete = 0
 
+    def _design(self, period_ns: int) -> None:
+        """The estimator and the onboard track filters for samples ``period_ns`` apart."""
+        designed = at_sample_period(self.params, period_ns)
+        self.sample_period_ns = period_ns
+        self._period_ns = period_ns
+        self.estimator = StreamingEstimator(designed.estimator, self.wheelset_id)
+        self._track = OnboardTrackStream(onboard_track_params(designed))
+
     def set_safety(self, safety: SafetyParams) -> None:
         """New limits at run time; the 2 m windows restart only when their length changes."""
         self.safety = safety
         self.limits = limits_for(self.params.vehicle, self.wheelset_id, safety)
         self.estimator.set_safety(safety)
 
-    def process(self, m: MatchedSample, received_ns: int) -> PipelineOutput:
+    def process(self, m: MatchedSample, received_ns: int) -> list[PipelineOutput]:
+        """The outputs of ``m``: one, or none while the first samples are held.
+
+        The first ``PERIOD_INTERVALS + 1`` samples are held until the sample period
+        is measured from their stamps (core/sample_period.py); the filters are then
+        designed for it and the held samples estimated in order, as replay does.
+        """
+        held = self._held
+        if held is None:
+            return [self._estimate(m, received_ns)]
+        held.append((m, received_ns))
+        if m.complete:  # received: a wheelset warming up is not stale
+            self.last_complete_received_ns = received_ns
+        if len(held) <= PERIOD_INTERVALS:
+            return []
+        self._held = None
+        period = sample_period_ns([h.stamp_ns for h, _ in held], self._declared_ns)
+        if period != self._declared_ns:
+            self._design(period)
+            self.estimator.set_safety(self.safety)
+        return [self._estimate(h, r) for h, r in held]
+
+    def _estimate(self, m: MatchedSample, received_ns: int) -> PipelineOutput:
         if self._t0_ns is None:
             self._t0_ns = m.stamp_ns
         elif m.stamp_ns <= self._last_stamp_ns:
@@ -112,7 +152,7 @@ class WheelsetPipeline:
             self.last_complete_received_ns = received_ns
         else:
             self.incomplete += 1
-        out = PipelineOutput(m.stamp_ns, est, kappa, phi)
+        out = PipelineOutput(m.stamp_ns, est, kappa, phi, m.complete)
         if est.valid:
             self.last_output = out
         return out

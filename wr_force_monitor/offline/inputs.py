@@ -31,6 +31,7 @@ from wr_force_monitor.bag.series import (
 from wr_force_monitor.config.params import (
     InputParams,
     MonitorParams,
+    at_sample_period,
     onboard_track_params,
     wheelset_topics,
 )
@@ -38,6 +39,11 @@ from wr_force_monitor.config.track_file import TrackGeometryFile
 from wr_force_monitor.core import track_estimation
 from wr_force_monitor.core.estimator import WheelsetSignals
 from wr_force_monitor.core.input_rules import accepted_stamps, continuous_time_ns, plausible_rows
+from wr_force_monitor.core.sample_period import (
+    PERIOD_INTERVALS,
+    declared_period_ns,
+    sample_period_ns,
+)
 from wr_force_monitor.core.track_estimation import (
     CANT_CHANGE_RAD_PER_S,
     CANT_NOISE_RAD,
@@ -76,6 +82,14 @@ class Recording:
     complete: dict[str, npt.NDArray[np.bool_]] = field(default_factory=dict)
     #: the ``extra_topics`` asked of :func:`load_recording` that the file holds, as arrays
     extras: dict[str, TopicArrays] = field(default_factory=dict)
+    #: wheelset id -> the sample period its filters are designed for [ns]
+    #: (core/sample_period.py); a wheelset not listed: the declared ``inputs.nominal_rate_hz``
+    sample_period_ns: dict[str, int] = field(default_factory=dict)
+
+    def params_for(self, params: MonitorParams, wheelset_id: str) -> MonitorParams:
+        """``params`` with the filters of ``wheelset_id`` designed for its sample period."""
+        period = self.sample_period_ns.get(wheelset_id)
+        return params if period is None else at_sample_period(params, period)
 
 
 def match_stamps(
@@ -186,8 +200,9 @@ def load_recording(
     if params.track.source == "file":
         track_file = TrackGeometryFile.load(Path(params.track.file))
     tol = params.inputs.stamp_tolerance_s
-    period_ns = round(1e9 / params.inputs.nominal_rate_hz)
+    declared_ns = declared_period_ns(params.inputs.nominal_rate_hz)
     signals: dict[str, WheelsetSignals] = {}
+    periods: dict[str, int] = {}
     distance: dict[str, FloatArray] = {}
     stamps: dict[str, npt.NDArray[np.int64]] = {}
     complete: dict[str, npt.NDArray[np.bool_]] = {}
@@ -212,6 +227,8 @@ def load_recording(
             valid &= plausible_rows(defl.velocity[:, cols], lim.max_deflection_rate_m_s)
         defl = _accepted(defl, valid, ip)
         ref = defl.stamp_ns
+        period_ns = sample_period_ns(ref[: PERIOD_INTERVALS + 1].tolist(), declared_ns)
+        params_ws = at_sample_period(params, period_ns)
         il = match_stamps(ref, left.stamp_ns, tol)
         ir = match_stamps(ref, right.stamp_ns, tol)
         isp = match_stamps(ref, speed.stamp_ns, tol)
@@ -237,7 +254,7 @@ def load_recording(
             bog = _accepted(bog, bog_ok, ip)
             ib = match_stamps(ref, bog.stamp_ns, tol)
             yaw = _take(bog.angular_velocity[:, 2], ib)
-            kappa, phi = onboard_track(t_rel, yaw, v, acc[:, 1], params)
+            kappa, phi = onboard_track(t_rel, yaw, v, acc[:, 1], params_ws)
             matched = (il >= 0) & (ir >= 0) & (isp >= 0) & (ib >= 0)
         signals[wid] = WheelsetSignals(
             t_s=t_rel,
@@ -258,6 +275,7 @@ def load_recording(
         distance[wid] = s
         stamps[wid] = ref
         complete[wid] = matched
+        periods[wid] = period_ns
     return Recording(
         path=name,
         signals=signals,
@@ -267,4 +285,5 @@ def load_recording(
         truncated=series.truncated,
         complete=complete,
         extras={t: topics[t] for t in sorted(extras) if t in topics},
+        sample_period_ns=periods,
     )

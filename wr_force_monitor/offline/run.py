@@ -10,9 +10,18 @@ from wr_force_monitor.offline.inputs import Recording, load_recording
 
 
 def estimate_recording(params: MonitorParams, recording: Recording) -> dict[str, WheelsetEstimate]:
-    """Wheelset id -> estimate, from the signals of :func:`load_recording`."""
+    """Wheelset id -> estimate, from the signals of :func:`load_recording`.
+
+    Each wheelset's filters are designed for its measured sample period
+    (:meth:`Recording.params_for`, core/sample_period.py).
+    """
     return {
-        wid: estimate_wheelset(params.estimator, wid, sig, distance_m=recording.distance_m[wid])
+        wid: estimate_wheelset(
+            recording.params_for(params, wid).estimator,
+            wid,
+            sig,
+            distance_m=recording.distance_m[wid],
+        )
         for wid, sig in recording.signals.items()
     }
 

@@ -8,17 +8,18 @@ multibody program (:mod:`wr_force_monitor.evaluation.csv_import`).
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
+from wr_force_monitor.bag.reader import BagReader
 from wr_force_monitor.config.params import MonitorParams
 from wr_force_monitor.core.estimator import WheelsetEstimate
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.evaluation.truth import (
     WheelsetTruth,
-    read_truth,
-    scenario_metadata,
-    truth_wheelsets,
+    truth_of,
+    truth_topics,
+    wheelsets_with_truth,
 )
 from wr_force_monitor.offline.inputs import Recording, load_recording
 from wr_force_monitor.offline.run import estimate_recording
@@ -46,17 +47,25 @@ def load_mcap_run(path: str | os.PathLike[str], params: MonitorParams) -> RunDat
     recording: a run of the reference model's one-bogie set-up (ws1, ws2 of the
     tram) is evaluated on its two wheelsets. A truth wheelset the file does not
     know is an error; a recording without truth reads every wheelset of the file
-    (and :func:`read_truth` then says it has no truth).
+    (and it is refused, naming the first truth topic missing). The inputs and the
+    truth are read in one pass over the file.
     """
     known = [w.id for w in params.vehicle.wheelsets]
-    simulated = truth_wheelsets(path)
+    name = str(path)
+    with BagReader(path) as reader:  # the summary section only: topics and metadata
+        available = set(reader.topics())
+        scenario = reader.metadata().get("scenario", {})
+    simulated = wheelsets_with_truth(available)
     unknown = [w for w in simulated if w not in known]
     if unknown:
         raise InputDataError(
             f"{path}: has truth of wheelset(s) {', '.join(unknown)} that the parameter file "
             f"does not list (vehicle.wheelset_ids: {', '.join(known)})"
         )
-    subset = [w for w in known if w in simulated]
-    rec = load_recording(path, params, wheelsets=subset or None)
-    truth = read_truth(path, rec, params.inputs.stamp_tolerance_s)
-    return RunData(run_name(path), rec, truth, scenario_metadata(path))
+    subset = [w for w in known if w in simulated] or known
+    wanted = truth_topics(name, subset, available)
+    # inputs and truth in one pass over the chunks
+    rec = load_recording(path, params, wheelsets=subset, extra_topics=tuple(wanted))
+    truth = truth_of(name, rec, rec.extras, params.inputs.stamp_tolerance_s)
+    rec = replace(rec, extras={t: a for t, a in rec.extras.items() if t not in wanted})
+    return RunData(run_name(path), rec, truth, scenario)

@@ -17,13 +17,18 @@ without a truth sample within the tolerance get NaN and drop out of every metric
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from wr_force_monitor.bag.reader import BagReader
-from wr_force_monitor.bag.series import JointStateArrays, WrenchArrays, read_bag_series
+from wr_force_monitor.bag.series import (
+    JointStateArrays,
+    TopicArrays,
+    WrenchArrays,
+)
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.interface import (
     TRACK_NAMES,
@@ -87,11 +92,32 @@ def _take(values: FloatArray, idx: npt.NDArray[np.int64]) -> FloatArray:
 def truth_wheelsets(path: str | os.PathLike[str]) -> list[str]:
     """Wheelset ids that have all three truth topics in a recording (sorted)."""
     with BagReader(path) as reader:
-        topics = set(reader.topics())
+        return wheelsets_with_truth(set(reader.topics()))
+
+
+def wheelsets_with_truth(topics: set[str]) -> list[str]:
+    """Wheelset ids of which ``topics`` (a recording's) hold all three truth topics (sorted)."""
     ids = sorted(
         {t.split("/")[2] for t in topics if t.startswith(f"{TRUTH_PREFIX}/") and t.count("/") >= 3}
     )
     return [w for w in ids if all(t in topics for t in TruthTopics.of(w).all())]
+
+
+def truth_topics(name: str, wheelsets: list[str], available: set[str]) -> list[str]:
+    """The truth topics of ``wheelsets``; InputDataError naming the first one missing.
+
+    A recording without them is one of a real vehicle, not a simulation.
+    """
+    wanted: list[str] = []
+    for wid in wheelsets:
+        for topic in TruthTopics.of(wid).all():
+            if topic not in available:
+                raise InputDataError(
+                    f"{name}: has no truth topic {topic}; calibrate and evaluate need a "
+                    "simulated run (wr-force-monitor simulate) or a CSV export with reference forces"
+                )
+            wanted.append(topic)
+    return wanted
 
 
 def truth_from_arrays(
@@ -127,27 +153,10 @@ def truth_from_arrays(
     )
 
 
-def read_truth(
-    path: str | os.PathLike[str], recording: Recording, tolerance_s: float
+def truth_of(
+    name: str, recording: Recording, topics: Mapping[str, TopicArrays], tolerance_s: float
 ) -> dict[str, WheelsetTruth]:
-    """Truth of every wheelset of ``recording``, aligned to its samples.
-
-    Raises InputDataError naming the recording and the first missing topic
-    when a wheelset has no truth (a recording of a real vehicle, not a simulation).
-    """
-    name = str(path)
-    with BagReader(path) as reader:
-        available = set(reader.topics())
-    wanted: list[str] = []
-    for wid in recording.signals:
-        for topic in TruthTopics.of(wid).all():
-            if topic not in available:
-                raise InputDataError(
-                    f"{name}: has no truth topic {topic}; calibrate and evaluate need a "
-                    "simulated run (wr-force-monitor simulate) or a CSV export with reference forces"
-                )
-            wanted.append(topic)
-    topics = read_bag_series(path, wanted).topics
+    """Truth of every wheelset of ``recording`` from its truth topics' arrays."""
     out: dict[str, WheelsetTruth] = {}
     for wid in recording.signals:
         tt = TruthTopics.of(wid)
@@ -166,9 +175,3 @@ def read_truth(
             )
         out[wid] = truth
     return out
-
-
-def scenario_metadata(path: str | os.PathLike[str]) -> dict[str, str]:
-    """The run's ``scenario`` metadata record (empty if none)."""
-    with BagReader(path) as reader:
-        return reader.metadata().get("scenario", {})

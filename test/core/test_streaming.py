@@ -197,7 +197,7 @@ def test_given_rates_drive_the_damping_forces() -> None:
 
 def test_evaluate_scalar_equals_evaluate() -> None:
     rng = np.random.default_rng(4)
-    names = tuple(BASIS_TERMS)
+    names = (*BASIS_TERMS, "hinge_R240", "hinge_R150_d", "hinge_R89.5")
     coeffs = rng.standard_normal(len(names))
     coeffs[[2, 5]] = 0.0  # zero terms are skipped, not evaluated
     m = LinearModel(names, tuple(float(c) for c in coeffs))

@@ -78,3 +78,35 @@ def test_fit_refuses_tangent_only_runs() -> None:
             column_scale=np.zeros(n),
             what="lateral",
         )
+
+
+def test_hinge_terms_by_hand() -> None:
+    m = LinearModel(("hinge_R150", "hinge_R150_d"), (1000.0, 10.0))
+    # R 100 m: 1/100 - 1/150 = 1/300 per m; d 30 mm
+    assert m.evaluate_scalar(20.0, 100.0, 30.0) == pytest.approx(1000 / 300 + 10 * 30 / 300)
+    # R 200 m: beyond the knot, 0 (also on arrays)
+    assert m.evaluate_scalar(20.0, 200.0, 30.0) == 0.0
+    out = m.evaluate(np.array([20.0, 20.0]), np.array([100.0, 200.0]), np.array([30.0, 30.0]))
+    assert out[0] == m.evaluate_scalar(20.0, 100.0, 30.0) and out[1] == 0.0
+    assert LinearModel(("hinge_R89.5",), (1.0,)).evaluate_scalar(0.0, 50.0, 0.0) == pytest.approx(
+        1 / 50 - 1 / 89.5
+    )
+
+
+@pytest.mark.parametrize("name", ["hinge_R0", "hinge_R", "hinge_Rx", "hinge_R150_v", "hinge_R-5"])
+def test_malformed_hinge_terms_are_refused(name: str) -> None:
+    with pytest.raises(ValueError, match="unknown basis term"):
+        LinearModel((name,), (1.0,))
+
+
+def test_hinges_fit_a_kinked_load_shift_the_smooth_basis_cannot() -> None:
+    """A load shift flat above R 240 m and growing with curvature below it (a contact-state
+    change): the piecewise basis fits it exactly, 1/R and R alone cannot."""
+    r = np.repeat([89.0, 120.0, 150.0, 200.0, 240.0, 300.0, 500.0], 50)
+    v = np.tile(np.linspace(10.0, 30.0, 50), 7)
+    d = np.zeros_like(r)
+    target = 150.0 + 60_000.0 * np.maximum(0.0, 1.0 / r - 1.0 / 240.0)
+    smooth = fit_linear_model(("1", "inv_R", "R"), v, r, d, target)
+    kinked = fit_linear_model(("1", "inv_R", "hinge_R240"), v, r, d, target)
+    assert smooth.rmse_after > 5.0
+    assert kinked.rmse_after < 1e-6

@@ -105,3 +105,26 @@ def test_paper_family_recovers_known_coefficients() -> None:
     _close(pd.outer, outer)
     _close(pd.inner, inner)
     assert [f.name for f in fits] == ["distribution.canted.outer", "distribution.canted.inner"]
+
+
+def test_hinge_knots_are_the_runs_radii_but_the_smallest(runs: list[RunData]) -> None:
+    from dataclasses import replace
+
+    from wr_force_monitor.evaluation.calibration import hinge_knots_m, piecewise_vertical_basis
+
+    def with_radius(run: RunData, yaml_text: str) -> RunData:
+        return replace(run, scenario={**run.scenario, "yaml": yaml_text})
+
+    base = runs[0]
+    made = [
+        with_radius(base, "track: {radius_m: 89}"),
+        with_radius(base, "track: {radius_m: 300}\nspeed_kmh: 20"),
+        with_radius(base, "track: {radius_m: 150.5}"),
+        with_radius(base, "track: {radius_m: 300}"),
+        with_radius(base, "track: {lead_in_m: 20}"),  # tangent: no radius
+        with_radius(base, ""),
+    ]
+    assert hinge_knots_m(made) == (300.0, 150.5)
+    basis = piecewise_vertical_basis((300.0, 150.5))
+    assert basis[-4:] == ("hinge_R300", "hinge_R150.5", "hinge_R300_d", "hinge_R150.5_d")
+    assert LinearModel(basis, tuple(0.0 for _ in basis)).basis == basis  # every name known

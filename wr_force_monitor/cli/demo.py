@@ -21,7 +21,8 @@ Simulates the evaluation campaign of CAMPAIGN/ (calibration.yaml, validation.yam
 test.yaml: docs/evaluation.md) with the reference model, reusing runs in OUT/runs
 whose scenario and model are unchanged; calibrates on the calibration runs only,
 compares the paper's distribution family with the creep model (global and
-per-wheelset coefficients, two correction bases) on the validation runs only,
+per-wheelset coefficients, three correction bases: the base file's, rich,
+piecewise) on the validation runs only,
 evaluates the test runs with the chosen file, and writes OUT/calibrated.yaml,
 OUT/evaluation.json and OUT/report.html. Without the reference model it runs
 the estimator over the bundled recording and prints a per-wheelset summary.

@@ -38,7 +38,7 @@ from wr_force_monitor.core.estimator import ConditioningParams, EstimatorParams
 from wr_force_monitor.core.offsets import ZeroingParams
 from wr_force_monitor.core.safety import STANDARD_LIMITS, SafetyParams
 from wr_force_monitor.core.sample_period import declared_period_ns, rate_hz
-from wr_force_monitor.core.surrogate import BASIS_TERMS, LinearModel
+from wr_force_monitor.core.surrogate import KNOWN_BASIS, LinearModel, check_basis
 from wr_force_monitor.core.track_estimation import OnboardTrackParams
 from wr_force_monitor.core.uncertainty import (
     CONDITION_CLASSES,
@@ -205,11 +205,11 @@ def onboard_track_params(params: MonitorParams) -> OnboardTrackParams:
 
 def _linear_model(sec: Section, what: str) -> LinearModel:
     basis = sec.strings("basis")
-    unknown = [b for b in basis if b not in BASIS_TERMS]
+    unknown = check_basis(basis)
     for name in unknown:
         sec.problems.add(
             f"{sec.path}.basis",
-            f"has unknown basis term {name!r}; known: {', '.join(BASIS_TERMS)}",
+            f"has unknown basis term {name!r}; known: {KNOWN_BASIS}",
         )
     coeffs = sec.numbers("coefficients", length=len(basis))
     sec.finish()

@@ -16,6 +16,8 @@ through the transitions.
 
 from __future__ import annotations
 
+import functools
+import re
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from typing import cast
@@ -51,15 +53,64 @@ BASIS_TERMS: Mapping[str, BasisFunction] = {
 
 BASIS_UNITS = "V [km/h], R [m], d [mm]"
 
-# The same functions typed for Python floats (they are written to work on both).
-_SCALAR_BASIS: Mapping[str, Callable[[float, float, float], float]] = {
-    name: cast(Callable[[float, float, float], float], f) for name, f in BASIS_TERMS.items()
-}
+#: The piecewise-linear family (hinges in curvature), named with their knot radius:
+#: ``hinge_R<r>`` = max(0, 1/R - 1/r) [1/m] and ``hinge_R<r>_d`` = that times d [mm/m].
+#: With ``inv_R`` (and ``d_over_R``) they make a correction piecewise linear in the
+#: curvature 1/R with kinks at the knots: a trailing wheelset's loads change their slope
+#: where its contact state changes (docs/calibration.md, "Piecewise bases").
+HINGE_PATTERN = re.compile(r"hinge_R([0-9]+(?:\.[0-9]+)?)(_d)?")
+KNOWN_BASIS = f"{', '.join(BASIS_TERMS)}, hinge_R<radius m>, hinge_R<radius m>_d"
+
+
+def _hinge(knot_radius_m: float, times_d: bool) -> BasisFunction:
+    knot = 1.0 / knot_radius_m
+
+    # (x + |x|) / 2 is max(x, 0) in the same bits on floats and arrays (2x and the
+    # halving are exact), so the streamed and the batch estimates stay equal
+    def hinge(v: FloatArray, r: FloatArray, d: FloatArray) -> FloatArray:
+        x = 1.0 / r - knot
+        return (x + abs(x)) * 0.5
+
+    def hinge_d(v: FloatArray, r: FloatArray, d: FloatArray) -> FloatArray:
+        x = 1.0 / r - knot
+        return (x + abs(x)) * 0.5 * d
+
+    return hinge_d if times_d else hinge
+
+
+@functools.cache
+def basis_function(name: str) -> BasisFunction | None:
+    """The basis term called ``name`` (a fixed term or a hinge), None if there is none."""
+    fixed = BASIS_TERMS.get(name)
+    if fixed is not None:
+        return fixed
+    m = HINGE_PATTERN.fullmatch(name)
+    if m is None:
+        return None
+    radius = float(m.group(1))
+    if not radius > 0.0:
+        return None
+    return _hinge(radius, m.group(2) is not None)
+
+
+def _scalar_basis(name: str) -> Callable[[float, float, float], float]:
+    # the same functions typed for Python floats (they are written to work on both)
+    f = basis_function(name)
+    if f is None:
+        raise ValueError(f"unknown basis term {name!r}; known: {KNOWN_BASIS}")
+    return cast(Callable[[float, float, float], float], f)
+
+
+def _term(name: str) -> BasisFunction:
+    f = basis_function(name)
+    if f is None:
+        raise ValueError(f"unknown basis term {name!r}; known: {KNOWN_BASIS}")
+    return f
 
 
 def check_basis(names: tuple[str, ...] | list[str]) -> list[str]:
     """Names in ``names`` that are not basis terms (empty if all are known)."""
-    return [n for n in names if n not in BASIS_TERMS]
+    return [n for n in names if basis_function(n) is None]
 
 
 def capped_radius_m(curvature: FloatArray, full_weight_radius_m: float) -> FloatArray:
@@ -75,7 +126,7 @@ def design_matrix(
     v = np.asarray(speed_kmh, dtype=np.float64)
     r = np.asarray(radius_m, dtype=np.float64)
     d = np.asarray(deficiency_mm, dtype=np.float64)
-    cols = [np.broadcast_to(BASIS_TERMS[name](v, r, d), v.shape) for name in basis]
+    cols = [np.broadcast_to(_term(name)(v, r, d), v.shape) for name in basis]
     if not cols:
         return np.zeros((*v.shape, 0))
     return np.stack(cols, axis=-1)
@@ -94,13 +145,13 @@ class LinearModel:
     def __post_init__(self) -> None:
         unknown = check_basis(self.basis)
         if unknown:
-            raise ValueError(f"unknown basis term(s) {unknown}; known: {', '.join(BASIS_TERMS)}")
+            raise ValueError(f"unknown basis term(s) {unknown}; known: {KNOWN_BASIS}")
         if len(self.basis) != len(self.coefficients):
             raise ValueError("basis and coefficients must have the same length")
         # For evaluate_scalar: the non-zero terms as (basis function, coefficient), found
         # once here instead of on every streamed sample (see __reduce__ for pickling).
         terms = tuple(
-            (_SCALAR_BASIS[name], float(c))
+            (_scalar_basis(name), float(c))
             for name, c in zip(self.basis, self.coefficients, strict=True)
             if c != 0.0
         )
@@ -124,7 +175,7 @@ class LinearModel:
         out: FloatArray = np.zeros_like(v * r * d)
         for name, c in zip(self.basis, self.coefficients, strict=True):
             if c != 0.0:
-                out = out + c * BASIS_TERMS[name](v, r, d)
+                out = out + c * _term(name)(v, r, d)
         return out
 
     def evaluate_scalar(self, speed_kmh: float, radius_m: float, deficiency_mm: float) -> float:

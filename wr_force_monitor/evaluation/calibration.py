@@ -34,11 +34,13 @@ the base file only has the zero placeholder.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
 import numpy.typing as npt
+import yaml
 
 from wr_force_monitor import __version__
 from wr_force_monitor.config.params import MonitorParams, with_estimator
@@ -74,6 +76,34 @@ CREEP_DEFAULT_BASIS: tuple[str, ...] = ("1", "inv_R", "R", "d", "V_d")
 #: shifts from contact-point movement that grow with curvature at any speed) and 1/R for H.
 EXTENDED_LATERAL_BASIS: tuple[str, ...] = ("V2", "V2_over_R", "d", "inv_R")
 EXTENDED_VERTICAL_BASIS: tuple[str, ...] = ("1", "V", "V_over_R", "d", "inv_R", "R", "V_d")
+
+
+def hinge_knots_m(runs: list[RunData]) -> tuple[float, ...]:
+    """Knot radii of the piecewise bases: the radii of the runs' curves but the smallest [m].
+
+    Read from each run's scenario (``track.radius_m``); the smallest radius is left
+    out, a hinge there would have no sample below its knot. Sorted, largest first.
+    """
+    radii: set[float] = set()
+    for run in runs:
+        data = yaml.safe_load(run.scenario.get("yaml", "") or "{}")
+        track = data.get("track") if isinstance(data, dict) else None
+        radius = track.get("radius_m") if isinstance(track, dict) else None
+        if isinstance(radius, int | float) and math.isfinite(radius) and radius > 0.0:
+            radii.add(float(radius))
+    return tuple(sorted(radii, reverse=True)[:-1])
+
+
+def piecewise_vertical_basis(knots_m: tuple[float, ...]) -> tuple[str, ...]:
+    """The rich vertical basis plus a hinge in curvature and a hinge times d at each knot.
+
+    The load shifts of the trailing wheelsets change their slope in 1/R where their
+    contact state changes (docs/calibration.md, "Piecewise bases"); the smooth terms
+    cannot follow a kink between the grid's radii.
+    """
+    hinges = tuple(f"hinge_R{r:g}" for r in knots_m)
+    return EXTENDED_VERTICAL_BASIS + hinges + tuple(f"{h}_d" for h in hinges)
+
 
 #: Spread (5 %..95 %) of the curved samples' speeds below which speed terms are not fitted.
 MIN_SPEED_SPREAD_KMH = 1.0

@@ -37,6 +37,8 @@ from wr_force_monitor.evaluation.calibration import (
     calibrated_for,
     fit_table,
     global_only,
+    hinge_knots_m,
+    piecewise_vertical_basis,
     uncertainty_table,
     with_correction_basis,
     with_distribution_model,
@@ -68,6 +70,8 @@ DEMO_RECORDING = PACKAGE_DIR / "data" / "demo_curve.mcap"
 BASELINE = "paper, global"
 #: Name suffix of the candidates with the extended correction bases.
 EXTENDED_SUFFIX = ", rich bases"
+#: Name suffix of the candidates with the piecewise (hinged) vertical correction bases.
+PIECEWISE_SUFFIX = ", piecewise bases"
 
 
 @dataclass(frozen=True)
@@ -159,7 +163,19 @@ def run_campaign(
         per_wheelset=True,
         distribution_model="paper",
     )
-    pool = {**candidates(result), **candidates(extended, EXTENDED_SUFFIX)}
+    knots = hinge_knots_m(cal_runs)
+    knot_text = ", ".join(f"{r:g}" for r in knots)
+    piecewise = calibrate(
+        cal_runs,
+        with_correction_basis(base, EXTENDED_LATERAL_BASIS, piecewise_vertical_basis(knots)),
+        per_wheelset=True,
+        distribution_model="paper",
+    )
+    pool = {
+        **candidates(result),
+        **candidates(extended, EXTENDED_SUFFIX),
+        **candidates(piecewise, PIECEWISE_SUFFIX),
+    }
     val_runs = [runs[s.name] for s in val]
     scores: dict[str, tuple[float, float, float]] = {}
     val_evals: dict[str, list[RunEvaluation]] = {}
@@ -263,8 +279,12 @@ def run_campaign(
         ReportSection("Calibration fits (correction bases of the base file)", fit_table(result)),
         ReportSection("Calibration fits (rich correction bases)", fit_table(extended)),
         ReportSection(
-            "Paper family vs. creep model, global vs. per-wheelset, paper vs. rich bases "
-            "(validation runs)",
+            f"Calibration fits (piecewise correction bases, knots at R {knot_text} m)",
+            fit_table(piecewise),
+        ),
+        ReportSection(
+            "Paper family vs. creep model, global vs. per-wheelset, paper vs. rich vs. "
+            "piecewise bases (validation runs)",
             candidate_table(scores, chosen),
         ),
         ReportSection("Test runs", robust),

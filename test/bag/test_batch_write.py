@@ -24,7 +24,7 @@ from mcap.stream_reader import breakup_chunk
 from test.bag.conftest import assert_rosbags_reads, check_indexes, chunk_layout, file_records
 from test.bag.samples import diagnostics, imu, joint_state, wrench
 from wr_force_monitor.bag.errors import BagError
-from wr_force_monitor.bag.mcap_chunks import MESSAGE_HEADER, MESSAGE_HEADER_SIZE
+from wr_force_monitor.bag.mcap_format import MESSAGE_HEADER, MESSAGE_HEADER_SIZE
 from wr_force_monitor.bag.reader import BagReader
 from wr_force_monitor.bag.writer import BagWriter
 from wr_force_monitor.cdr.size import trim_serialization

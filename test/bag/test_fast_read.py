@@ -20,9 +20,11 @@ from hypothesis import strategies as st
 
 from test.bag.samples import mixed_recording
 from wr_force_monitor.bag import scan, series
+from wr_force_monitor.bag.errors import BagError
 from wr_force_monitor.bag.scan import ScanState, _indexed_positions, _walk
 from wr_force_monitor.bag.series import message_rows, read_bag_series
 from wr_force_monitor.bag.writer import BagWriter
+from wr_force_monitor.cdr.layout import Layout
 
 
 def _write(path: Path, n: int, chunk_size: int) -> Path:
@@ -163,3 +165,108 @@ def test_message_rows_strided_equals_gathered(data: st.DataObject) -> None:
         n, length
     )
     np.testing.assert_array_equal(got, want)
+
+
+def _bytewise_matches(rows: np.ndarray, reference: np.ndarray, spans: list[tuple[int, int]]):  # type: ignore[no-untyped-def]
+    ok = np.ones(len(rows), dtype=bool)
+    for start, stop in spans:
+        ok &= np.all(rows[:, start:stop] == reference[start:stop], axis=1)
+    return ok
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.data())
+def test_structure_compared_in_words_equals_bytewise(data: st.DataObject) -> None:
+    """_matches (spans joined, compared 8/4/2/1 bytes at a time, on strided rows too)
+    equals comparing every structural byte, also for rows that differ in one byte."""
+    length = data.draw(st.integers(1, 70))
+    n = data.draw(st.integers(1, 12))
+    rng = np.random.default_rng(data.draw(st.integers(0, 2**32 - 1)))
+    base = rng.integers(0, 256, length, dtype=np.uint8)
+    rows = np.tile(base, (n, 1))
+    for _ in range(data.draw(st.integers(0, 6))):  # some rows differ in a byte
+        rows[data.draw(st.integers(0, n - 1)), data.draw(st.integers(0, length - 1))] ^= 1 << int(
+            data.draw(st.integers(0, 7))
+        )
+    spans = [
+        tuple(sorted((data.draw(st.integers(0, length)), data.draw(st.integers(0, length)))))
+        for _ in range(data.draw(st.integers(0, 6)))
+    ]
+    if data.draw(st.booleans()):  # strided rows (a topic among others in a buffer)
+        wide = np.zeros((n, length + 7), dtype=np.uint8)
+        wide[:, 3 : 3 + length] = rows
+        rows = wide[:, 3 : 3 + length]
+    layout = Layout(length, {}, tuple(spans))  # type: ignore[arg-type]
+    got = series._matches(rows, rows[0], layout)
+    np.testing.assert_array_equal(got, _bytewise_matches(rows, rows[0], spans))  # type: ignore[arg-type]
+
+
+def test_message_rows_outside_the_buffer_is_refused() -> None:
+    buffer = np.zeros(10, dtype=np.uint8)
+    with pytest.raises(ValueError, match="outside the buffer"):
+        message_rows(buffer, np.array([0, 6], dtype=np.int64), 5)
+    with pytest.raises(ValueError, match="outside the buffer"):
+        message_rows(buffer, np.array([-1], dtype=np.int64), 2)
+
+
+def _deflections(n: int) -> list[bytes]:
+    """JointState bytes that break the bulk rule here and there: another length (no
+    velocities), a joint name changed (same length, other structure), big-endian CDR."""
+    from rclpy.serialization import serialize_message
+    from rosbags.typesys import Stores, get_typestore
+
+    from test.bag.samples import joint_state
+    from wr_force_monitor.cdr.size import trim_serialization
+
+    store = get_typestore(Stores.ROS2_JAZZY)
+    rng = np.random.default_rng(3)
+    out = []
+    for i in range(n):
+        msg = joint_state(rng, 1_700_000_000_000_000_000 + i * 10_000_000, with_velocity=i % 7 != 3)
+        if i % 11 == 5:
+            msg.name = ["left_vertical", "right_vertical", "left_lateral", "right_LATERAL"]
+        data = trim_serialization(serialize_message(msg), msg)
+        if i % 13 == 8:
+            data = bytes(
+                store.serialize_cdr(
+                    store.deserialize_cdr(data, "sensor_msgs/msg/JointState"),
+                    "sensor_msgs/msg/JointState",
+                    little_endian=False,
+                )
+            )
+        out.append(data)
+    return out
+
+
+def _write_bytes(path: Path, datas: list[bytes]) -> Path:
+    with BagWriter(path, compression="lz4", chunk_size=2048) as w:
+        for i, data in enumerate(datas):
+            t = 1_700_000_000_000_000_000 + i * 10_000_000
+            w.write_serialized("/ws1/primary/deflection", "sensor_msgs/msg/JointState", data, t)
+            w.write_serialized("/other", "sensor_msgs/msg/JointState", datas[-1 - i], t + 1)
+    return path
+
+
+def test_a_batch_of_chunks_with_odd_messages_equals_plain_and_rclpy(
+    tmp_path: Path,
+    plain,  # type: ignore[no-untyped-def]
+) -> None:
+    """Messages that break the bulk rule, spread over the chunks of one batch, take the
+    per-message decoder; the numbers equal the per-chunk read and rclpy's."""
+    path = _write_bytes(tmp_path / "odd.mcap", _deflections(150))
+    fast = read_bag_series(path)
+    assert fast.fallback_decoded > 0 and fast.fast_decoded > fast.fallback_decoded
+    _same_series(fast, plain(path))
+    _same_series(fast, read_bag_series(path, fast=False))
+
+
+def test_a_malformed_message_in_a_batch_is_named(tmp_path: Path, plain) -> None:  # type: ignore[no-untyped-def]
+    datas = _deflections(60)
+    datas[37] = datas[37][:-9]  # cut: its sequences run past the end
+    path = _write_bytes(tmp_path / "bad.mcap", datas)
+    for read in (read_bag_series, plain):
+        with pytest.raises(
+            BagError,
+            match=r"topic '/(ws1/primary/deflection|other)': a sensor_msgs/msg/JointState message cannot be deserialized",
+        ):
+            read(path)

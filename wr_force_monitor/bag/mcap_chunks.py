@@ -44,20 +44,8 @@ from mcap.records import (
     SummaryOffset,
 )
 
-from wr_force_monitor.bag.mcap_format import MAGIC
+from wr_force_monitor.bag.mcap_format import MAGIC, MESSAGE_HEADER, MESSAGE_HEADER_SIZE
 
-#: A Message record's fields besides its data, packed little-endian (MCAP spec, op 0x05).
-MESSAGE_HEADER: Final = np.dtype(
-    [
-        ("opcode", "u1"),
-        ("length", "<u8"),
-        ("channel_id", "<u2"),
-        ("sequence", "<u4"),
-        ("log_time", "<u8"),
-        ("publish_time", "<u8"),
-    ]
-)
-MESSAGE_HEADER_SIZE: Final = MESSAGE_HEADER.itemsize  # 31
 #: Message record length field counts channel id, sequence and both times besides the data.
 _MESSAGE_FIXED: Final = 2 + 4 + 8 + 8
 _INDEX_ENTRY: Final = np.dtype([("log_time", "<u8"), ("offset", "<u8")])

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Final
 
+import numpy as np
 from mcap.opcode import Opcode
 from mcap.writer import MCAP0_MAGIC
 
@@ -25,5 +26,17 @@ OP_MESSAGE_INDEX: Final = int(Opcode.MESSAGE_INDEX)
 OP_METADATA: Final = int(Opcode.METADATA)
 OP_DATA_END: Final = int(Opcode.DATA_END)
 
+#: A Message record's fields before its data, packed little-endian (MCAP spec, op 0x05).
+MESSAGE_HEADER: Final = np.dtype(
+    [
+        ("opcode", "u1"),
+        ("length", "<u8"),
+        ("channel_id", "<u2"),
+        ("sequence", "<u4"),
+        ("log_time", "<u8"),
+        ("publish_time", "<u8"),
+    ]
+)
+MESSAGE_HEADER_SIZE: Final = MESSAGE_HEADER.itemsize  # 31
 #: Message record: opcode u8, length u64, channel u16, sequence u32, log u64, publish u64.
-MESSAGE_DATA_OFFSET: Final = 1 + 8 + 2 + 4 + 8 + 8
+MESSAGE_DATA_OFFSET: Final = MESSAGE_HEADER_SIZE

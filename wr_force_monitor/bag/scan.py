@@ -18,7 +18,7 @@ from __future__ import annotations
 import struct
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from typing import IO
+from typing import IO, Any
 
 import numpy as np
 import numpy.typing as npt
@@ -27,6 +27,7 @@ from wr_force_monitor.bag.errors import BagError
 from wr_force_monitor.bag.mcap_format import (
     MAGIC,
     MESSAGE_DATA_OFFSET,
+    MESSAGE_HEADER,
     OP_CHANNEL,
     OP_CHUNK,
     OP_DATA_END,
@@ -111,9 +112,14 @@ def _decompress(compression: str, data: bytes, size: int, name: str) -> bytes:
     raise BagError(f"{name}: chunk compression {compression!r} is not supported")
 
 
-def _gather(buf: U8Array, positions: I64Array, offset: int, width: int) -> U8Array:
-    index = positions[:, None] + (offset + np.arange(width, dtype=np.int64))[None, :]
-    return np.ascontiguousarray(buf[index])
+def _at(buf: U8Array, positions: I64Array, dtype: npt.DTypeLike) -> npt.NDArray[Any]:
+    """The items of ``dtype`` starting at byte ``positions`` of ``buf`` (each inside it),
+    gathered in one copy: ``buf`` seen as one item starting at every byte."""
+    dt = np.dtype(dtype)
+    items: npt.NDArray[Any] = np.ndarray(
+        (max(buf.shape[0] - dt.itemsize + 1, 0),), dtype=dt, buffer=buf, strides=(1,)
+    )
+    return items[positions]
 
 
 def _walk(view: memoryview, start: int, end: int, state: ScanState, positions: list[int]) -> None:
@@ -153,7 +159,7 @@ def _indexed_positions(content: bytes, indexed: I64Array | None, state: ScanStat
         pos = np.sort(indexed)
         buf = np.frombuffer(content, dtype=np.uint8)
         if int(pos[0]) >= 0 and int(pos[-1]) + MESSAGE_DATA_OFFSET <= end:
-            lengths = _gather(buf, pos, 1, 8).view("<u8").reshape(-1)
+            lengths = _at(buf, pos + 1, "<u8")
             ends = pos + 9 + lengths.astype(np.int64)
             if (
                 bool(np.all(buf[pos] == OP_MESSAGE))
@@ -184,17 +190,12 @@ def _chunk_messages(
     if not pos_arr.size:
         return None
     buf = np.frombuffer(content, dtype=np.uint8)
-    # the record headers after the opcode, one gather: length u64, channel u16, sequence
-    # u32, log time u64, publish time u64
-    head = _gather(buf, pos_arr, 1, MESSAGE_DATA_OFFSET - 1)
-
-    def field(start: int, width: int, dtype: str) -> npt.NDArray[np.generic]:
-        return np.ascontiguousarray(head[:, start : start + width]).view(dtype).reshape(-1)
-
-    lengths = field(0, 8, "<u8").astype(np.int64)
-    channel_id = field(8, 2, "<u2").astype(np.uint16)
-    log_time = field(14, 8, "<u8").astype(np.int64)
-    publish_time = field(22, 8, "<u8").astype(np.int64)
+    # the record headers (opcode, length, channel, sequence, log and publish time): one gather
+    head = _at(buf, pos_arr, MESSAGE_HEADER)
+    lengths = head["length"].astype(np.int64)
+    channel_id = head["channel_id"].astype(np.uint16)
+    log_time = head["log_time"].astype(np.int64)
+    publish_time = head["publish_time"].astype(np.int64)
     state.message_count += len(pos_arr)
     return MessageBlock(
         buffer=buf,

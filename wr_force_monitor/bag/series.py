@@ -4,7 +4,11 @@
 (time axis first). Messages of the fixed-layout types (Imu, JointState,
 TwistStamped, WrenchStamped, PointStamped, Float64MultiArray) are decoded by reading their
 float64 fields at offsets found once per layout (:mod:`wr_force_monitor.cdr.layout`), for all
-messages of a chunk at a time. Messages that do not fit (another byte order, a
+messages of a topic in a batch of consecutive chunks (``DECODE_BATCH_BYTES`` of content
+joined into one buffer) at a time: one gather of the messages' bytes, one comparison of
+their structural bytes with the first's, one copy per field. Messages that do not fit
+(another length, other structural bytes) are decoded by the next layout of their group,
+and the ones that fit none (another byte order, a
 changed layout the decoder gave up on) and DiagnosticArray (strings of varying
 length; a low-rate topic) are deserialized by rclpy. Both paths give identical
 numbers; the tests prove it against rclpy.
@@ -36,9 +40,10 @@ U8Array = npt.NDArray[np.uint8]
 
 #: Distinct layouts tried per group of equal-length messages before using rclpy.
 MAX_LAYOUTS_PER_GROUP: Final = 8
-#: Bytes of equal-length messages of one topic gathered (over chunks) before they are
-#: decoded together: one layout walk and one structure check per batch, not per chunk.
-DECODE_BATCH_BYTES: Final = 8 << 20
+#: Bytes of decompressed chunk content gathered before their messages are decoded
+#: together: per batch and topic one gather of the messages, one layout walk and one
+#: structure check, not per chunk and topic (1: every chunk on its own).
+DECODE_BATCH_BYTES: Final = 32 << 20
 
 
 # -- result types ------------------------------------------------------------------
@@ -200,9 +205,6 @@ class _Collector:
     diag_rows: list[tuple[int, int, int, dict[str, float], dict[str, float]]] = field(
         default_factory=list
     )
-    #: message length -> (rows, ordinals, log times) not decoded yet, and their bytes
-    pending: dict[int, list[tuple[U8Array, I64Array, I64Array]]] = field(default_factory=dict)
-    pending_bytes: dict[int, int] = field(default_factory=dict)
 
 
 def _stamp_ns(sec: npt.NDArray[np.int32], nanosec: npt.NDArray[np.uint32]) -> I64Array:
@@ -216,16 +218,42 @@ def _decode_fast(rows: U8Array, layout: Layout) -> tuple[I64Array | None, dict[s
         nanosec = np.ascontiguousarray(rows[:, 8:12]).view("<u4").reshape(-1)
         stamp = _stamp_ns(sec, nanosec)
     values: dict[str, F64Array] = {}
+    n = len(rows)
     for name, (offset, count) in layout.fields.items():
-        block = np.ascontiguousarray(rows[:, offset : offset + 8 * count])
-        values[name] = block.view("<f8").reshape(len(rows), count).astype(np.float64)
+        # a new array each (the rows may be a view of a buffer that is reused)
+        out = np.empty((n, count), dtype=np.float64)
+        out[...] = rows[:, offset : offset + 8 * count].view("<f8")  # bits as they are
+        values[name] = out
     return stamp, values
 
 
+def _spans(structure: Sequence[tuple[int, int]]) -> list[tuple[int, int]]:
+    """The structure's byte ranges sorted, with touching or overlapping ones joined."""
+    out: list[tuple[int, int]] = []
+    for start, stop in sorted(structure):
+        if out and start <= out[-1][1]:
+            out[-1] = (out[-1][0], max(out[-1][1], stop))
+        elif stop > start:
+            out.append((start, stop))
+    return out
+
+
+#: Widths (bytes) and dtypes in which a span of structural bytes is compared.
+_WORDS: Final = ((8, "<u8"), (4, "<u4"), (2, "<u2"), (1, "u1"))
+
+
 def _matches(rows: U8Array, reference: U8Array, layout: Layout) -> npt.NDArray[np.bool_]:
+    """Rows whose structural bytes equal the reference's, compared 8 bytes at a time."""
     ok = np.ones(len(rows), dtype=bool)
-    for start, stop in layout.structure:
-        ok &= np.all(rows[:, start:stop] == reference[start:stop], axis=1)
+    for start, stop in _spans(layout.structure):
+        pos = start
+        for width, dtype in _WORDS:
+            count = (stop - pos) // width
+            if count:
+                got = rows[:, pos : pos + width * count].view(dtype)
+                want = np.frombuffer(bytes(reference[pos : pos + width * count]), dtype=dtype)
+                ok &= np.all(got == want, axis=1) if count > 1 else got[:, 0] == want[0]
+                pos += width * count
     return ok
 
 
@@ -289,24 +317,31 @@ def message_rows(buffer: U8Array, offsets: I64Array, length: int) -> U8Array:
     """The (n, length) bytes of n messages of one length starting at ``offsets`` in ``buffer``.
 
     Messages at a constant stride (one topic among topics of fixed sizes, the
-    usual case) are a strided view of the buffer, no copy; others are gathered.
+    usual case within a chunk) are a strided view of the buffer, no copy; others
+    are gathered in one copy (each message one ``length``-byte item of a view of
+    the buffer, so the gather is a row copy per message, not a byte index).
     """
     n = len(offsets)
     if n == 0:
         return np.zeros((0, length), dtype=np.uint8)
-    stride = int(offsets[1] - offsets[0]) if n > 1 else length
-    if (
-        stride >= length
-        and (n == 1 or bool(np.all(np.diff(offsets) == stride)))
-        and int(offsets[0]) >= 0
-        and int(offsets[-1]) + length <= buffer.shape[0]
-    ):
-        base = buffer[int(offsets[0]) :]
-        return np.lib.stride_tricks.as_strided(
-            base, shape=(n, length), strides=(stride, 1), writeable=False
+    lo, hi = int(offsets.min()), int(offsets.max())
+    if length < 1 or lo < 0 or hi + length > buffer.shape[0]:
+        raise ValueError(
+            f"message_rows: messages of {length} bytes at {lo} .. {hi} outside the buffer "
+            f"of {buffer.shape[0]} bytes"
         )
-    index = offsets[:, None] + np.arange(length, dtype=np.int64)[None, :]
-    return np.asarray(buffer[index])
+    stride = int(offsets[1] - offsets[0]) if n > 1 else length
+    if stride >= length and (n == 1 or bool(np.all(np.diff(offsets) == stride))):
+        return np.ndarray(
+            (n, length), dtype=np.uint8, buffer=buffer, offset=lo, strides=(stride, 1)
+        )
+    items: npt.NDArray[np.void] = np.ndarray(
+        (buffer.shape[0] - length + 1,),
+        dtype=np.dtype((np.void, length)),
+        buffer=buffer,
+        strides=(1,),
+    )
+    return items[offsets].view(np.uint8).reshape(n, length)
 
 
 def _add_messages(
@@ -324,28 +359,13 @@ def _add_messages(
         datas = [bytes(buffer[o : o + n]) for o, n in zip(offsets, lengths, strict=True)]
         _add_fallback(col, datas, ordinals, log_times)
         return
-    one = len(lengths) > 0 and int(lengths.min()) == int(lengths.max())
-    groups = [int(lengths[0])] if one else np.unique(lengths).tolist()
-    for length in groups:
-        sel = np.arange(len(lengths)) if one else np.flatnonzero(lengths == length)
-        rows = np.ascontiguousarray(message_rows(buffer, offsets[sel], length))
-        col.pending.setdefault(length, []).append((rows, ordinals[sel], log_times[sel]))
-        col.pending_bytes[length] = col.pending_bytes.get(length, 0) + rows.size
-        if col.pending_bytes[length] >= DECODE_BATCH_BYTES:
-            _decode_pending(col, length)
-
-
-def _decode_pending(col: _Collector, length: int) -> None:
-    """Decode the gathered messages of one length (every one of them when ``length`` is -1)."""
-    lengths = list(col.pending) if length < 0 else [length]
-    for n in lengths:
-        parts = col.pending.pop(n, [])
-        col.pending_bytes.pop(n, None)
-        if parts:
-            rows = parts[0][0] if len(parts) == 1 else np.concatenate([p[0] for p in parts])
-            ordinals = np.concatenate([p[1] for p in parts])
-            log_times = np.concatenate([p[2] for p in parts])
-            _decode_rows(col, rows, ordinals, log_times)
+    if len(lengths) and int(lengths.min()) == int(lengths.max()):  # the usual case
+        _decode_rows(col, message_rows(buffer, offsets, int(lengths[0])), ordinals, log_times)
+        return
+    for length in np.unique(lengths).tolist():
+        sel = np.flatnonzero(lengths == length)
+        rows = message_rows(buffer, offsets[sel], length)
+        _decode_rows(col, rows, ordinals[sel], log_times[sel])
 
 
 def _decode_rows(col: _Collector, rows: U8Array, ordinals: I64Array, log_times: I64Array) -> None:
@@ -429,7 +449,6 @@ def _padded(blocks: list[_Block], field_name: str) -> F64Array:
 
 
 def _finish(col: _Collector) -> TopicArrays:
-    _decode_pending(col, -1)
     if col.type_name == "diagnostic_msgs/msg/DiagnosticArray":
         rows = col.diag_rows
         ordinal = np.array([r[0] for r in rows], dtype=np.int64)
@@ -533,11 +552,21 @@ def read_bag_series(
     wanted = None if topics is None else set(topics)
     state = ScanState()
     collectors: dict[int, _Collector | None] = {}
-    ordinal_base = 0
+    batch: list[MessageBlock] = []
+    batch_bytes = ordinal_base = 0
+    arena = _Arena()
     try:
         for block in scan_blocks(stream, state, name):
-            _add_block(block, state, collectors, wanted, ordinal_base, fast, name)
-            ordinal_base += len(block.channel_id)
+            _check_channels(block, state, name)
+            batch.append(block)
+            batch_bytes += block.buffer.shape[0]
+            if batch_bytes >= DECODE_BATCH_BYTES:
+                joined = _joined(batch, arena)
+                _add_block(joined, state, collectors, wanted, ordinal_base, fast, name)
+                ordinal_base += len(joined.channel_id)
+                batch, batch_bytes = [], 0
+        if batch:
+            _add_block(_joined(batch, arena), state, collectors, wanted, ordinal_base, fast, name)
     finally:
         if owned:
             stream.close()
@@ -575,6 +604,45 @@ def _check_type(type_name: str, topic: str, name: str) -> None:
             f"{name}: topic {topic!r} has type {type_name!r}, which the array reader does not "
             f"decode (supported: {', '.join(SUPPORTED_TYPES)})"
         )
+
+
+def _check_channels(block: MessageBlock, state: ScanState, name: str) -> None:
+    """Every message of a chunk is on a channel whose record came before it or in its chunk."""
+    for cid in np.unique(block.channel_id).tolist():
+        if cid not in state.channels:
+            raise BagError(f"{name}: message on channel {cid} before its channel record")
+
+
+class _Arena:
+    """One byte buffer reused by the batches of a read (a new one per batch would cost
+    the operating system's page faults on every batch, which is more than the copy)."""
+
+    def __init__(self) -> None:
+        self.buffer = np.zeros(0, dtype=np.uint8)
+
+    def take(self, size: int) -> U8Array:
+        if self.buffer.shape[0] < size:
+            self.buffer = np.empty(size + (size >> 3), dtype=np.uint8)
+        return self.buffer[:size]
+
+
+def _joined(blocks: Sequence[MessageBlock], arena: _Arena) -> MessageBlock:
+    """Consecutive chunks as one (their contents joined in ``arena``'s buffer), so that
+    each topic's messages in them are gathered and decoded at once."""
+    if len(blocks) == 1:
+        return blocks[0]
+    sizes = [b.buffer.shape[0] for b in blocks]
+    bases = np.cumsum([0, *sizes[:-1]])
+    return MessageBlock(
+        buffer=np.concatenate([b.buffer for b in blocks], out=arena.take(sum(sizes))),
+        channel_id=np.concatenate([b.channel_id for b in blocks]),
+        log_time_ns=np.concatenate([b.log_time_ns for b in blocks]),
+        publish_time_ns=np.concatenate([b.publish_time_ns for b in blocks]),
+        data_offset=np.concatenate(
+            [b.data_offset + int(base) for b, base in zip(blocks, bases, strict=True)]
+        ),
+        data_length=np.concatenate([b.data_length for b in blocks]),
+    )
 
 
 def _add_block(

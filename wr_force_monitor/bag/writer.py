@@ -34,12 +34,8 @@ from wr_force_monitor.bag.definitions import (
     type_name_of,
 )
 from wr_force_monitor.bag.errors import BagError
-from wr_force_monitor.bag.mcap_chunks import (
-    MESSAGE_HEADER_SIZE,
-    ChunkedMcapWriter,
-    message_headers,
-    message_records,
-)
+from wr_force_monitor.bag.mcap_chunks import ChunkedMcapWriter, message_headers, message_records
+from wr_force_monitor.bag.mcap_format import MESSAGE_HEADER_SIZE
 from wr_force_monitor.bag.qos import DEFAULT_QOS, OfferedQos, offered_qos_profiles_yaml
 from wr_force_monitor.bag.rosbag2_metadata import (
     RECORD_NAME,

@@ -260,3 +260,30 @@ def test_empty_batch_writes_nothing() -> None:
     with BagReader(io.BytesIO(buffer.getvalue())) as reader:
         assert reader.message_count == 0
         assert reader.topics() == {}
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.data())
+def test_message_index_records_equal_the_lexsorted_rule(data: st.DataObject) -> None:
+    """The MessageIndex entries per channel ordered by log time, then offset: the fast
+    path (records already in log-time order, sorted by channel alone) equals lexsort."""
+    from wr_force_monitor.bag.mcap_chunks import _INDEX_ENTRY, message_index_records
+
+    n = data.draw(st.integers(0, 40))
+    channel_ids = np.array(data.draw(st.lists(st.integers(1, 4), min_size=n, max_size=n)))
+    steps = data.draw(
+        st.lists(st.integers(0 if data.draw(st.booleans()) else -3, 3), min_size=n, max_size=n)
+    )
+    log_times = (10 + np.cumsum(np.array(steps, dtype=np.int64))).clip(0).astype(np.uint64)
+    offsets = np.cumsum(
+        np.array(data.draw(st.lists(st.integers(31, 60), min_size=n, max_size=n)), dtype=np.int64)
+    ).astype(np.uint64)
+    got = message_index_records(channel_ids.astype(np.uint16), log_times, offsets)
+    order = np.lexsort((offsets, log_times, channel_ids))
+    want = []
+    for cid in sorted(set(channel_ids.tolist())):
+        rows = [i for i in order.tolist() if channel_ids[i] == cid]
+        entries = np.empty(len(rows), dtype=_INDEX_ENTRY)
+        entries["log_time"], entries["offset"] = log_times[rows], offsets[rows]
+        want.append((cid, len(rows), entries.tobytes()))
+    assert [(c, k, part[15:]) for c, k, part in got] == want

@@ -135,7 +135,12 @@ def message_index_records(
 ) -> list[tuple[int, int, bytes]]:
     """(channel id, message count, MessageIndex record (op 0x07)) of each channel in a chunk,
     by channel id; entries ordered by log time, then offset. One sort for all channels."""
-    order = np.lexsort((offsets, log_times, channel_ids))
+    if len(log_times) < 2 or (
+        bool(np.all(log_times[1:] >= log_times[:-1])) and bool(np.all(offsets[1:] > offsets[:-1]))
+    ):  # records in log-time order (the usual case): by channel alone, stably, is the same
+        order = np.argsort(channel_ids, kind="stable")
+    else:
+        order = np.lexsort((offsets, log_times, channel_ids))
     entries = np.empty(len(order), dtype=_INDEX_ENTRY)
     entries["log_time"] = log_times[order]
     entries["offset"] = offsets[order]

@@ -359,12 +359,15 @@ def _add_messages(
         datas = [bytes(buffer[o : o + n]) for o, n in zip(offsets, lengths, strict=True)]
         _add_fallback(col, datas, ordinals, log_times)
         return
+    # each group's rows copied together first: the passes over them (structure check,
+    # stamps, fields) then read a compact array, not lines spread over the whole batch
     if len(lengths) and int(lengths.min()) == int(lengths.max()):  # the usual case
-        _decode_rows(col, message_rows(buffer, offsets, int(lengths[0])), ordinals, log_times)
+        rows = np.ascontiguousarray(message_rows(buffer, offsets, int(lengths[0])))
+        _decode_rows(col, rows, ordinals, log_times)
         return
     for length in np.unique(lengths).tolist():
         sel = np.flatnonzero(lengths == length)
-        rows = message_rows(buffer, offsets[sel], length)
+        rows = np.ascontiguousarray(message_rows(buffer, offsets[sel], length))
         _decode_rows(col, rows, ordinals[sel], log_times[sel])
 
 
@@ -405,8 +408,11 @@ def _decode_rows(col: _Collector, rows: U8Array, ordinals: I64Array, log_times: 
 # -- assembly -----------------------------------------------------------------------------
 def _time_axis(
     ordinal: I64Array, log: I64Array, stamp: I64Array
-) -> tuple[npt.NDArray[np.intp], dict[str, Any]]:
-    order = np.argsort(ordinal, kind="stable")
+) -> tuple[npt.NDArray[np.intp] | slice, dict[str, Any]]:
+    """File order of the rows (a plain slice when they are in it already, the usual case:
+    no reordering copy) and the time axis in that order."""
+    in_order = ordinal.shape[0] < 2 or bool(np.all(ordinal[1:] > ordinal[:-1]))
+    order = slice(None) if in_order else np.argsort(ordinal, kind="stable")
     stamp_sorted = stamp[order]
     return order, {
         "stamp_ns": stamp_sorted,

@@ -166,8 +166,9 @@ def scatter_rows(
     buffer: npt.NDArray[np.uint8], dest: npt.NDArray[np.int64], rows: npt.NDArray[np.uint8]
 ) -> None:
     """``buffer[dest[i] : dest[i] + w] = rows[i]`` for every row ``i`` (``dest`` ascending,
-    rows not overlapping): one strided numpy copy per run of equally spaced destinations
-    (a topic among others in a regular interleave is one run), not one per row."""
+    rows not overlapping): one numpy assignment, ``buffer`` seen as one ``w``-byte item
+    starting at every byte and each row one such item (a copy per row inside numpy,
+    however irregular the spacing)."""
     m, w = rows.shape
     if m == 0:
         return
@@ -176,24 +177,13 @@ def scatter_rows(
             f"scatter_rows: rows at {int(dest[0])} .. {int(dest[-1]) + w} "
             f"outside the buffer of {buffer.shape[0]} bytes"
         )
-    gaps = np.diff(dest)
-    if m > 1 and int(gaps.min()) < w:
+    if m > 1 and int(np.diff(dest).min()) < w:
         raise ValueError(f"scatter_rows: destinations closer than the row width {w}")
-    # a run i .. c: gaps[i .. c-1] equal; runs end where the spacing changes
-    # (a change at a run's own first element belongs to the run before: skipped)
-    changes = (np.flatnonzero(gaps[1:] != gaps[:-1]) + 1).tolist()
-    ends = [*changes, m - 1]
-    i = 0
-    for c in ends:
-        if c <= i and not (c == i == m - 1):
-            continue
-        count, d0 = c - i + 1, int(dest[i])
-        g = int(gaps[i]) if count > 1 else w
-        view: npt.NDArray[np.uint8] = np.ndarray(
-            (count, w), dtype=np.uint8, buffer=buffer, offset=d0, strides=(g, 1)
-        )
-        view[...] = rows[i : i + count]
-        i = c + 1
+    item = np.dtype((np.void, w))
+    items: npt.NDArray[np.void] = np.ndarray(
+        (buffer.shape[0] - w + 1,), dtype=item, buffer=buffer, strides=(1,)
+    )
+    items[dest] = np.ascontiguousarray(rows).view(item).reshape(m)
 
 
 class BagWriter:

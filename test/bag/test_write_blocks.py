@@ -60,7 +60,8 @@ class _Case:
         at = np.searchsorted(times, self.diag_stamps, side="left")
         self.order = np.insert(fixed, at, 3)
 
-    def blocks(self) -> list[MessageBlock]:
+    def blocks(self, place: bool = False) -> list[MessageBlock]:
+        """The blocks; ``place``: the fixed ones also put their messages in place."""
         out = []
         for topic, layout, values in self.layouts:
 
@@ -73,9 +74,25 @@ class _Case:
             ) -> None:
                 layout.encode_into(rows, self.stamps[start:stop], values[start:stop])
 
+            def put(
+                buffer: npt.NDArray[np.uint8],
+                dest: npt.NDArray[np.int64],
+                start: int,
+                stop: int,
+                layout: FixedLayout = layout,
+                values: npt.NDArray[np.float64] = values,
+            ) -> None:
+                layout.scatter_into(buffer, dest, self.stamps[start:stop], values[start:stop])
+
             out.append(
                 MessageBlock(
-                    topic, layout.type_name, self.stamps, self.stamps + 3, layout.size, fill
+                    topic,
+                    layout.type_name,
+                    self.stamps,
+                    self.stamps + 3,
+                    layout.size,
+                    fill,
+                    place=put if place else None,
                 )
             )
         out.append(
@@ -120,8 +137,9 @@ def _one_by_one(target: Any, items: list[tuple[str, str, bytes, int]], **kw: Any
     seed=st.integers(0, 1000),
 )
 def test_blocks_equal_one_by_one(n: int, step: int, chunk_size: int, seed: int) -> None:
+    """Also with the fixed messages put in place (FixedLayout.scatter_into): the same file."""
     case = _Case(n, seed)
-    one, blocks = io.BytesIO(), io.BytesIO()
+    one, blocks, placed = io.BytesIO(), io.BytesIO(), io.BytesIO()
     _one_by_one(one, case.messages(), chunk_size=chunk_size, compression="none")
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(writer, "BLOCK_STEP_MESSAGES", step)
@@ -129,6 +147,9 @@ def test_blocks_equal_one_by_one(n: int, step: int, chunk_size: int, seed: int) 
         with BagWriter(blocks, chunk_size=chunk_size, compression="none") as w:
             w.write_blocks(case.blocks(), case.order, progress=seen.append)
             assert w.message_count == len(case.order)
+        with BagWriter(placed, chunk_size=chunk_size, compression="none") as w:
+            w.write_blocks(case.blocks(place=True), case.order)
+    assert placed.getvalue() == blocks.getvalue()
     assert file_records(blocks) == file_records(one)  # topic, bytes, times, sequence
     assert chunk_layout(blocks.getvalue()) == chunk_layout(one.getvalue())
     check_indexes(blocks.getvalue())
@@ -172,6 +193,11 @@ def test_write_blocks_refuses_bad_input() -> None:
         bad = MessageBlock("/x", DIAGNOSTIC_ARRAY, case.stamps, case.stamps)
         with pytest.raises(BagError, match="either size and fill, or datas"):
             w.write_blocks([bad], np.zeros(10, dtype=np.int64))
+        no_fill = MessageBlock(
+            "/x", DIAGNOSTIC_ARRAY, case.stamps, case.stamps, datas=[b"\0"] * 10, place=print
+        )
+        with pytest.raises(BagError, match="place needs size and fill"):
+            w.write_blocks([no_fill], np.zeros(10, dtype=np.int64))
         assert w.message_count == 0
 
 

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from rclpy.serialization import serialize_message
 
 from wr_force_monitor.cdr.fixed_layout import (
@@ -136,3 +138,58 @@ def test_runs_must_follow_the_stamp_and_each_other() -> None:
     for runs in (((8, 1),), ((16, 2), (24, 1)), ((16, 0),), ((16, 7),)):
         with pytest.raises(ValueError, match="t: "):
             FixedLayout("t", template, 4, runs)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.data())
+def test_scatter_into_puts_the_bytes_of_encode_into(data: st.DataObject) -> None:
+    """scatter_into writes row i of encode_into at dest[i], nothing else, for every layout
+    kind, destinations spaced irregularly, NaN and extreme values."""
+    layouts = [
+        wrench_stamped_layout("ws1_left_contact"),
+        twist_stamped_layout(""),
+        joint_state_layout("ws2", ("a", "bb", "ccc"), velocity=True),
+        joint_state_layout("ws2", ("a",)),
+        imu_layout("ws1_axlebox_left", orientation=True),
+        imu_layout("x", orientation=False),
+    ]
+    layout = layouts[data.draw(st.integers(0, len(layouts) - 1))]
+    n = data.draw(st.integers(0, 9))
+    stamps = np.array(
+        data.draw(st.lists(st.integers(0, 2**31 * 10**9 - 1), min_size=n, max_size=n)),
+        dtype=np.int64,
+    )
+    values = np.array(
+        data.draw(
+            st.lists(
+                st.lists(
+                    st.floats(width=64), min_size=layout.value_count, max_size=layout.value_count
+                ),
+                min_size=n,
+                max_size=n,
+            )
+        ),
+        dtype=np.float64,
+    ).reshape(n, layout.value_count)
+    gaps = data.draw(st.lists(st.integers(layout.size, layout.size + 40), min_size=n, max_size=n))
+    dest = (data.draw(st.integers(0, 9)) + np.cumsum([0, *gaps[:-1]])).astype(np.int64)[:n]
+    size = (int(dest[-1]) if n else 0) + layout.size + data.draw(st.integers(0, 9))
+    got = np.full(size, 0xA5, dtype=np.uint8)
+    want = got.copy()
+    rows = layout.rows(stamps, values)
+    for i in range(n):
+        want[dest[i] : dest[i] + layout.size] = rows[i]
+    layout.scatter_into(got, dest, stamps, values)
+    np.testing.assert_array_equal(got, want)
+
+
+def test_scatter_into_refuses_bad_destinations() -> None:
+    layout = wrench_stamped_layout("f")
+    stamps, values = np.zeros(2, dtype=np.int64), np.zeros((2, 6))
+    buffer = np.zeros(4 * layout.size, dtype=np.uint8)
+    with pytest.raises(ValueError, match="outside the buffer"):
+        layout.scatter_into(buffer, np.array([0, 3 * layout.size + 1]), stamps, values)
+    with pytest.raises(ValueError, match="closer than the size"):
+        layout.scatter_into(buffer, np.array([0, layout.size - 1]), stamps, values)
+    with pytest.raises(ValueError, match="1 destinations for 2 messages"):
+        layout.scatter_into(buffer, np.array([0]), stamps, values)

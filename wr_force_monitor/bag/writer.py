@@ -66,7 +66,11 @@ class MessageBlock:
     Either every message has ``size`` bytes and ``fill(out, start, stop)`` writes the
     CDR bytes of messages ``start .. stop - 1`` into the rows of ``out`` (shape
     ``(stop - start, size)``; e.g. :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.encode_into`),
-    or ``datas`` holds each message's bytes (``size`` 0, ``fill`` None).
+    or ``datas`` holds each message's bytes (``size`` 0, ``fill`` None). With ``size``
+    and ``fill``, ``place(buffer, dest, start, stop)`` may write the same bytes straight
+    to ``buffer[dest[i] : dest[i] + size]`` for message ``start + i`` (e.g.
+    :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.scatter_into`): the writer
+    then uses it, with no rows in between.
     """
 
     topic: str
@@ -76,6 +80,7 @@ class MessageBlock:
     size: int = 0
     fill: Callable[[npt.NDArray[np.uint8], int, int], None] | None = None
     datas: Sequence[bytes] = ()
+    place: Callable[[npt.NDArray[np.uint8], npt.NDArray[np.int64], int, int], None] | None = None
 
     def __len__(self) -> int:
         return len(self.log_time_ns)
@@ -155,6 +160,12 @@ def _place(
         for i, (at, d) in enumerate(zip(dest.tolist(), datas, strict=True)):
             view[at : at + h] = raw[i * h : (i + 1) * h]
             view[at + h : at + h + len(d)] = d
+        return
+    if b.place is not None:  # the records' headers, then the messages, put in place
+        seq = np.arange(first_sequence, first_sequence + (r1 - r0), dtype=np.uint32)
+        headers = message_headers(channel_id, seq, log, pub, b.size)
+        scatter_rows(buffer, dest, headers.view(np.uint8).reshape(r1 - r0, MESSAGE_HEADER_SIZE))
+        b.place(buffer, dest + MESSAGE_HEADER_SIZE, r0, r1)
         return
     rows = message_records(
         channel_id, first_sequence, log, pub, b.size, lambda out: fill(out, r0, r1)
@@ -485,6 +496,8 @@ class BagWriter:
                 )
             if (b.fill is None) == (b.size > 0) or (b.fill is None and len(b.datas) != len(b)):
                 raise BagError(f"write_blocks: {b.topic}: give either size and fill, or datas")
+            if b.place is not None and b.fill is None:
+                raise BagError(f"write_blocks: {b.topic}: place needs size and fill")
             if len(b.publish_time_ns) != len(b):
                 raise BagError(f"write_blocks: {b.topic}: one publish time per message")
             for label, arr in (("log", b.log_time_ns), ("publish", b.publish_time_ns)):

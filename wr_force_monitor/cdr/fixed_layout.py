@@ -94,6 +94,32 @@ class FixedLayout:
         """All messages concatenated (``size`` bytes each), in row order."""
         return self.rows(stamp_ns, values).tobytes()
 
+    def _pieces(
+        self, stamp_ns: npt.NDArray[np.int64], values: npt.NDArray[np.float64]
+    ) -> list[tuple[int, npt.NDArray[np.uint8]]]:
+        """(offset, bytes) of every run of a message, in order, together covering it once:
+        the template's pieces (``(width,)``, the same in every message), the stamp and the
+        value runs (``(n, width)``, one row per message)."""
+        n = int(stamp_ns.shape[0])
+        raw = np.ascontiguousarray(values, dtype="<f8").reshape(n, self.value_count).view(np.uint8)
+        stamp = np.empty((n, 8), dtype=np.uint8)
+        stamp[:, :4] = (stamp_ns // 1_000_000_000).astype("<i4").view(np.uint8).reshape(n, 4)
+        stamp[:, 4:] = (stamp_ns % 1_000_000_000).astype("<u4").view(np.uint8).reshape(n, 4)
+        s, parts = self.stamp_offset, self._parts
+        out: list[tuple[int, npt.NDArray[np.uint8]]] = []
+        if s:
+            out.append((0, np.frombuffer(parts[0], dtype=np.uint8)))
+        out.append((s, stamp))
+        pos = s + 8
+        for i, ((offset, count), first) in enumerate(zip(self.runs, self._bounds, strict=False)):
+            if offset > pos:
+                out.append((pos, np.frombuffer(parts[i + 1], dtype=np.uint8)))
+            out.append((offset, raw[:, 8 * first : 8 * (first + count)]))
+            pos = offset + 8 * count
+        if pos < self.size:
+            out.append((pos, np.frombuffer(parts[-1], dtype=np.uint8)))
+        return out
+
     def encode_into(
         self,
         out: npt.NDArray[np.uint8],
@@ -109,21 +135,42 @@ class FixedLayout:
         n = int(stamp_ns.shape[0])
         if out.shape != (n, self.size):
             raise ValueError(f"{self.type_name}: out has shape {out.shape}, not ({n}, {self.size})")
-        raw = np.ascontiguousarray(values, dtype="<f8").reshape(n, self.value_count).view(np.uint8)
-        s, parts = self.stamp_offset, self._parts
-        if s:
-            out[:, :s] = np.frombuffer(parts[0], dtype=np.uint8)
-        out[:, s : s + 4] = (stamp_ns // 1_000_000_000).astype("<i4").view(np.uint8).reshape(n, 4)
-        nsec = (stamp_ns % 1_000_000_000).astype("<u4")
-        out[:, s + 4 : s + 8] = nsec.view(np.uint8).reshape(n, 4)
-        pos = s + 8
-        for i, ((offset, count), first) in enumerate(zip(self.runs, self._bounds, strict=False)):
-            if offset > pos:
-                out[:, pos:offset] = np.frombuffer(parts[i + 1], dtype=np.uint8)
-            out[:, offset : offset + 8 * count] = raw[:, 8 * first : 8 * (first + count)]
-            pos = offset + 8 * count
-        if pos < self.size:
-            out[:, pos:] = np.frombuffer(parts[-1], dtype=np.uint8)
+        for offset, piece in self._pieces(stamp_ns, values):
+            out[:, offset : offset + piece.shape[-1]] = piece
+
+    def scatter_into(
+        self,
+        buffer: npt.NDArray[np.uint8],
+        dest: npt.NDArray[np.int64],
+        stamp_ns: npt.NDArray[np.int64],
+        values: npt.NDArray[np.float64],
+    ) -> None:
+        """Write message ``i`` at ``buffer[dest[i] : dest[i] + size]`` (``dest`` ascending, the
+        messages not overlapping, inside the buffer): the bytes of :meth:`encode_into`, put
+        in place run by run (each run one numpy assignment of items of its width over
+        the buffer), with no ``(n, size)`` array in between."""
+        n = int(stamp_ns.shape[0])
+        if dest.shape != (n,):
+            raise ValueError(f"{self.type_name}: {dest.shape[0]} destinations for {n} messages")
+        if n == 0:
+            return
+        if int(dest[0]) < 0 or int(dest[-1]) + self.size > buffer.shape[0]:
+            raise ValueError(
+                f"{self.type_name}: messages at {int(dest[0])} .. {int(dest[-1]) + self.size} "
+                f"outside the buffer of {buffer.shape[0]} bytes"
+            )
+        if n > 1 and int(np.diff(dest).min()) < self.size:
+            raise ValueError(f"{self.type_name}: destinations closer than the size {self.size}")
+        for offset, piece in self._pieces(stamp_ns, values):
+            width = piece.shape[-1]
+            item = np.dtype((np.void, width))
+            items: npt.NDArray[np.void] = np.ndarray(
+                (buffer.shape[0] - width + 1,), dtype=item, buffer=buffer, strides=(1,)
+            )
+            if piece.ndim == 1:  # the template's: the same bytes in every message
+                items[dest + offset] = piece.view(item)[0]
+            else:
+                items[dest + offset] = np.ascontiguousarray(piece).view(item).reshape(n)
 
     def encode_one(self, stamp_ns: int, values: Sequence[float]) -> bytes:
         """One message (the live node's path; equal bytes to :meth:`encode`)."""

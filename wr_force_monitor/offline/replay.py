@@ -83,7 +83,12 @@ def _fixed_block(
     def fill(out: npt.NDArray[np.uint8], start: int, stop: int) -> None:
         layout.encode_into(out, stamps[start:stop], values[start:stop])
 
-    return MessageBlock(topic, layout.type_name, stamps, stamps, layout.size, fill)
+    def place(
+        buffer: npt.NDArray[np.uint8], dest: npt.NDArray[np.int64], start: int, stop: int
+    ) -> None:
+        layout.scatter_into(buffer, dest, stamps[start:stop], values[start:stop])
+
+    return MessageBlock(topic, layout.type_name, stamps, stamps, layout.size, fill, place=place)
 
 
 def alarm_changes(

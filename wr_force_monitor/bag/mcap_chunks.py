@@ -44,20 +44,8 @@ from mcap.records import (
     SummaryOffset,
 )
 
-from wr_force_monitor.bag.mcap_format import MAGIC
+from wr_force_monitor.bag.mcap_format import MAGIC, MESSAGE_HEADER, MESSAGE_HEADER_SIZE
 
-#: A Message record's fields besides its data, packed little-endian (MCAP spec, op 0x05).
-MESSAGE_HEADER: Final = np.dtype(
-    [
-        ("opcode", "u1"),
-        ("length", "<u8"),
-        ("channel_id", "<u2"),
-        ("sequence", "<u4"),
-        ("log_time", "<u8"),
-        ("publish_time", "<u8"),
-    ]
-)
-MESSAGE_HEADER_SIZE: Final = MESSAGE_HEADER.itemsize  # 31
 #: Message record length field counts channel id, sequence and both times besides the data.
 _MESSAGE_FIXED: Final = 2 + 4 + 8 + 8
 _INDEX_ENTRY: Final = np.dtype([("log_time", "<u8"), ("offset", "<u8")])
@@ -147,7 +135,12 @@ def message_index_records(
 ) -> list[tuple[int, int, bytes]]:
     """(channel id, message count, MessageIndex record (op 0x07)) of each channel in a chunk,
     by channel id; entries ordered by log time, then offset. One sort for all channels."""
-    order = np.lexsort((offsets, log_times, channel_ids))
+    if len(log_times) < 2 or (
+        bool(np.all(log_times[1:] >= log_times[:-1])) and bool(np.all(offsets[1:] > offsets[:-1]))
+    ):  # records in log-time order (the usual case): by channel alone, stably, is the same
+        order = np.argsort(channel_ids, kind="stable")
+    else:
+        order = np.lexsort((offsets, log_times, channel_ids))
     entries = np.empty(len(order), dtype=_INDEX_ENTRY)
     entries["log_time"] = log_times[order]
     entries["offset"] = offsets[order]

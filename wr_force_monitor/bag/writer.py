@@ -34,12 +34,8 @@ from wr_force_monitor.bag.definitions import (
     type_name_of,
 )
 from wr_force_monitor.bag.errors import BagError
-from wr_force_monitor.bag.mcap_chunks import (
-    MESSAGE_HEADER_SIZE,
-    ChunkedMcapWriter,
-    message_headers,
-    message_records,
-)
+from wr_force_monitor.bag.mcap_chunks import ChunkedMcapWriter, message_headers, message_records
+from wr_force_monitor.bag.mcap_format import MESSAGE_HEADER_SIZE
 from wr_force_monitor.bag.qos import DEFAULT_QOS, OfferedQos, offered_qos_profiles_yaml
 from wr_force_monitor.bag.rosbag2_metadata import (
     RECORD_NAME,
@@ -70,7 +66,11 @@ class MessageBlock:
     Either every message has ``size`` bytes and ``fill(out, start, stop)`` writes the
     CDR bytes of messages ``start .. stop - 1`` into the rows of ``out`` (shape
     ``(stop - start, size)``; e.g. :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.encode_into`),
-    or ``datas`` holds each message's bytes (``size`` 0, ``fill`` None).
+    or ``datas`` holds each message's bytes (``size`` 0, ``fill`` None). With ``size``
+    and ``fill``, ``place(buffer, dest, start, stop)`` may write the same bytes straight
+    to ``buffer[dest[i] : dest[i] + size]`` for message ``start + i`` (e.g.
+    :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.scatter_into`): the writer
+    then uses it, with no rows in between.
     """
 
     topic: str
@@ -80,6 +80,7 @@ class MessageBlock:
     size: int = 0
     fill: Callable[[npt.NDArray[np.uint8], int, int], None] | None = None
     datas: Sequence[bytes] = ()
+    place: Callable[[npt.NDArray[np.uint8], npt.NDArray[np.int64], int, int], None] | None = None
 
     def __len__(self) -> int:
         return len(self.log_time_ns)
@@ -160,6 +161,12 @@ def _place(
             view[at : at + h] = raw[i * h : (i + 1) * h]
             view[at + h : at + h + len(d)] = d
         return
+    if b.place is not None:  # the records' headers, then the messages, put in place
+        seq = np.arange(first_sequence, first_sequence + (r1 - r0), dtype=np.uint32)
+        headers = message_headers(channel_id, seq, log, pub, b.size)
+        scatter_rows(buffer, dest, headers.view(np.uint8).reshape(r1 - r0, MESSAGE_HEADER_SIZE))
+        b.place(buffer, dest + MESSAGE_HEADER_SIZE, r0, r1)
+        return
     rows = message_records(
         channel_id, first_sequence, log, pub, b.size, lambda out: fill(out, r0, r1)
     )
@@ -170,8 +177,9 @@ def scatter_rows(
     buffer: npt.NDArray[np.uint8], dest: npt.NDArray[np.int64], rows: npt.NDArray[np.uint8]
 ) -> None:
     """``buffer[dest[i] : dest[i] + w] = rows[i]`` for every row ``i`` (``dest`` ascending,
-    rows not overlapping): one strided numpy copy per run of equally spaced destinations
-    (a topic among others in a regular interleave is one run), not one per row."""
+    rows not overlapping): one numpy assignment, ``buffer`` seen as one ``w``-byte item
+    starting at every byte and each row one such item (a copy per row inside numpy,
+    however irregular the spacing)."""
     m, w = rows.shape
     if m == 0:
         return
@@ -180,24 +188,13 @@ def scatter_rows(
             f"scatter_rows: rows at {int(dest[0])} .. {int(dest[-1]) + w} "
             f"outside the buffer of {buffer.shape[0]} bytes"
         )
-    gaps = np.diff(dest)
-    if m > 1 and int(gaps.min()) < w:
+    if m > 1 and int(np.diff(dest).min()) < w:
         raise ValueError(f"scatter_rows: destinations closer than the row width {w}")
-    # a run i .. c: gaps[i .. c-1] equal; runs end where the spacing changes
-    # (a change at a run's own first element belongs to the run before: skipped)
-    changes = (np.flatnonzero(gaps[1:] != gaps[:-1]) + 1).tolist()
-    ends = [*changes, m - 1]
-    i = 0
-    for c in ends:
-        if c <= i and not (c == i == m - 1):
-            continue
-        count, d0 = c - i + 1, int(dest[i])
-        g = int(gaps[i]) if count > 1 else w
-        view: npt.NDArray[np.uint8] = np.ndarray(
-            (count, w), dtype=np.uint8, buffer=buffer, offset=d0, strides=(g, 1)
-        )
-        view[...] = rows[i : i + count]
-        i = c + 1
+    item = np.dtype((np.void, w))
+    items: npt.NDArray[np.void] = np.ndarray(
+        (buffer.shape[0] - w + 1,), dtype=item, buffer=buffer, strides=(1,)
+    )
+    items[dest] = np.ascontiguousarray(rows).view(item).reshape(m)
 
 
 class BagWriter:
@@ -499,6 +496,8 @@ class BagWriter:
                 )
             if (b.fill is None) == (b.size > 0) or (b.fill is None and len(b.datas) != len(b)):
                 raise BagError(f"write_blocks: {b.topic}: give either size and fill, or datas")
+            if b.place is not None and b.fill is None:
+                raise BagError(f"write_blocks: {b.topic}: place needs size and fill")
             if len(b.publish_time_ns) != len(b):
                 raise BagError(f"write_blocks: {b.topic}: one publish time per message")
             for label, arr in (("log", b.log_time_ns), ("publish", b.publish_time_ns)):

@@ -103,3 +103,22 @@ def test_calibrate_refuses_a_missing_run(
     rc = main(["calibrate", "nope.mcap", "--params", str(base), "-o", str(tmp_path / "o.yaml")])
     assert rc == 2
     assert "run nope.mcap does not exist" in capsys.readouterr().err
+
+
+def test_calibrate_with_validation_runs(
+    setup: tuple[Path, list[Path]], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """--validation: the uncertainty's model part is cross-validated over the calibration
+    runs and gets the validation runs' component; both are printed and named in the file."""
+    base, runs = setup
+    out = tmp_path / "calibrated.yaml"
+    argv = ["calibrate", *map(str, runs[1:]), "--params", str(base), "-o", str(out)]
+    assert main([*argv, "--distribution", "creep", "--validation", str(runs[0])]) == 0
+    text = capsys.readouterr().out
+    assert f"cross-validated ({len(runs) - 1} folds)" in text
+    assert "validation component (1 runs)" in text and "in-sample (for comparison)" in text
+    assert f"validation component on {runs[0].stem}" in out.read_text()
+    # the synthetic truth is in the estimator's model family: out of fold it is exact too,
+    # so no model part beyond a few newtons of rounding
+    u = load_params(out).estimator.uncertainty.default
+    assert max(u.curve) < 5.0 and max(u.tangent) < 5.0

@@ -7,6 +7,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from wr_force_monitor.core.estimator import (
     StreamingEstimator,
@@ -19,7 +21,9 @@ from wr_force_monitor.core.uncertainty import (
     SensorNoise,
     UncertaintyParams,
     combined,
+    extra_component_n,
     model_uncertainty_n,
+    root_sum_square,
     sensor_noise,
     y_sensitivity,
     yq_uncertainty,
@@ -89,6 +93,56 @@ def test_model_part_covers_95_percent_of_the_residuals() -> None:
     u = model_uncertainty_n(np.concatenate([r, [np.nan]]))
     assert np.mean(np.abs(r) <= COVERAGE_FACTOR_95 * u) == pytest.approx(0.95, abs=1e-3)
     assert model_uncertainty_n(np.array([np.nan])) == 0.0
+
+
+def test_validation_component_by_hand() -> None:
+    k = COVERAGE_FACTOR_95
+    # |r| / 1.96 = 0, 3, 5, 13 against u = 3, 3, 3, 5: needs 0, 0, 4, 12
+    r = np.array([0.0, 3.0 * k, -5.0 * k, 13.0 * k, np.nan])
+    u = np.array([3.0, 3.0, 3.0, 5.0, 3.0])
+    # 95 % quantile of (0, 0, 4, 12), linear: position 0.95 * 3 = 2.85 -> 4 + 0.85 * 8
+    assert extra_component_n(r, u) == pytest.approx(10.8)
+    # a band that already covers every residual needs nothing
+    assert extra_component_n(np.array([1.0, -2.0]), np.array([5.0, 5.0])) == 0.0
+    assert extra_component_n(np.array([np.nan]), np.array([1.0])) == 0.0
+    a = ModelUncertainty(tangent=(3.0, 0.0, 0.0, 5.0, 8.0), curve=(0.0, 6.0, 1.0, 1.0, 1.0))
+    b = ModelUncertainty(tangent=(4.0, 0.0, 2.0, 12.0, 15.0), curve=(0.0, 8.0, 0.0, 0.0, 0.0))
+    c = root_sum_square(a, b)
+    assert c.tangent == pytest.approx((5.0, 0.0, 2.0, 13.0, 17.0))
+    assert c.curve == pytest.approx((0.0, 10.0, 1.0, 1.0, 1.0))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    spread=st.floats(10.0, 2000.0),
+    tail=st.sampled_from(["normal", "laplace", "t3"]),
+)
+def test_the_validation_component_gives_95_percent_and_no_more(
+    seed: int, spread: float, tail: str
+) -> None:
+    """Property: with the component, the band covers at least 95 % of the samples it was
+    taken on (the quantile's 1/n), and any smaller component covers less."""
+    rng = np.random.default_rng(seed)
+    n = 400
+    u = rng.uniform(10.0, 300.0, n)  # each sample's band before, e.g. sensor noise
+    draw = {
+        "normal": rng.standard_normal,
+        "laplace": lambda m: rng.laplace(0.0, 1.0, m),
+        "t3": lambda m: rng.standard_t(3.0, m),
+    }[tail]
+    r = spread * draw(n) + u * rng.standard_normal(n)
+    x = extra_component_n(r, u)
+
+    def covered(extra: float) -> float:
+        return float(np.mean(np.abs(r) <= COVERAGE_FACTOR_95 * np.sqrt(u * u + extra * extra)))
+
+    assert x >= 0.0
+    assert covered(x) >= 0.95 - 1.0 / n
+    if x > 0.0:
+        assert covered(0.98 * x) < 0.95 + 1.0 / n
+    # a larger band before never needs a larger component
+    assert extra_component_n(r, 2.0 * u) <= x + 1e-9
 
 
 def _with_model(k: float = 0.0):  # type: ignore[no-untyped-def]

@@ -105,3 +105,17 @@ def test_paper_family_recovers_known_coefficients() -> None:
     _close(pd.outer, outer)
     _close(pd.inner, inner)
     assert [f.name for f in fits] == ["distribution.canted.outer", "distribution.canted.inner"]
+
+
+def test_cross_validation_refits_every_fold_or_says_why(runs: list[RunData], grid: Grid) -> None:
+    from wr_force_monitor.evaluation.calibration import cross_validated_residuals
+
+    res = calibrate(runs, grid.params, distribution_model="creep")
+    assert res.uncertainty.folds == len(runs) and not res.uncertainty.notes
+    assert res.uncertainty.validation is None and res.uncertainty.validation_runs == ()
+    # two runs at 15 km/h: the fold that keeps only one cannot fit the speed terms
+    two = [r for r in runs if r.name.startswith("g15")]
+    cv = cross_validated_residuals(two, res.params, per_wheelset=False)
+    assert cv.folds == 0 and len(cv.notes) == 2
+    assert "cannot be refitted" in cv.notes[0] and "judged in-sample" in cv.notes[0]
+    assert set(cv.residuals) == {"ws1", "ws2"}

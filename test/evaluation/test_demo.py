@@ -9,8 +9,9 @@ import pytest
 
 from test.evaluation import synthetic as syn
 from wr_force_monitor.config.params import MonitorParams, load_params
+from wr_force_monitor.core.uncertainty import UncertaintyParams
 from wr_force_monitor.errors import InputDataError
-from wr_force_monitor.evaluation.calibration import calibrate, with_uncertainty
+from wr_force_monitor.evaluation.calibration import calibrate, fit_uncertainty
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs, fingerprint
 from wr_force_monitor.evaluation.compare import validate_json
 from wr_force_monitor.evaluation.demo import run_campaign
@@ -51,7 +52,10 @@ def _specs(params_path: Path, tag: str = "v1") -> tuple[list[RunSpec], list[Coun
 
 def _u(params: MonitorParams) -> list[float]:
     """Every model-part value of the uncertainty block [N], default then per wheelset."""
-    u = params.estimator.uncertainty
+    return _u_of(params.estimator.uncertainty)
+
+
+def _u_of(u: UncertaintyParams) -> list[float]:
     blocks = [u.default, *(u.per_wheelset[w] for w in sorted(u.per_wheelset))]
     return [x for m in blocks for x in (*m.tangent, *m.curve)]
 
@@ -82,16 +86,25 @@ def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:
     # two smooth test runs -> 2 x 4 checks of the smooth goal set
     assert "8 of 8 goal checks met" in text
     # the file carries the uncertainty fitted for the chosen (creep) coefficients, the step
-    # calibrate ends with, not the one calibrate fitted for its own paper coefficients
+    # calibrate ends with (cross-validated on the calibration runs, the validation component
+    # on the validation run of a class with accuracy goals), not the one calibrate fitted
+    # for its own paper coefficients
     base = load_params(params_path)
     cal_runs = [load_mcap_run(out / "runs" / f"{sc.name}.mcap", base) for sc in syn.GRID]
-    refit = with_uncertainty(
-        cal_runs, cal, per_wheelset=bool(cal.estimator.corrections.per_wheelset)
+    val_runs = [load_mcap_run(out / "runs" / f"{sc.name}.mcap", base) for sc in VALIDATION]
+    refit = fit_uncertainty(
+        cal_runs,
+        cal,
+        per_wheelset=bool(cal.estimator.corrections.per_wheelset),
+        validation=val_runs,
     )
-    assert _u(cal) == pytest.approx(_u(refit), rel=1e-9, abs=1e-6)
+    assert refit.folds == len(syn.GRID) and refit.validation_runs == ("va",)
+    assert _u(cal) == pytest.approx(list(_u_of(refit.params)), rel=1e-9, abs=1e-6)
     paper = calibrate(cal_runs, base, per_wheelset=True, distribution_model="paper").params
     assert _u(cal) != pytest.approx(_u(paper), rel=1e-3)
-    assert "with_uncertainty" in outcome.calibrated.read_text()
+    written = outcome.calibrated.read_text()
+    assert "fit_uncertainty" in written and "validation\n# component on va." in written
+    assert "cross-validated (5 folds)" in text and "validation component (1 runs)" in text
     # the test runs' coverage: its table, and the verdict's uncertainty line judges it
     assert "Coverage of the 95 % band (test runs" in text and "all test runs" in text
     verdict = text.split("Verdict (")[1].split("Alarm validation")[0]

@@ -13,7 +13,9 @@ Least-squares fit of the surrogate corrections (H, Q outer, Q inner) and then of
 the distribution coefficients (paper family: non-canted and canted sets; creep
 model: inner-wheel Y/Q) from runs that carry reference forces: MCAP recordings
 of `wr-force-monitor simulate` or CSV exports of another multibody program
-(docs/calibration.md). Writes a complete parameter file that the node, replay
+(docs/calibration.md); then the model part of the uncertainty, cross-validated
+over the runs and, with --validation, widened by what its band lacks on the
+validation runs. Writes a complete parameter file that the node, replay
 and evaluate use unchanged, and prints the quality of every fit. Refuses
 ill-posed fits (e.g. all runs at one speed, no curves, no truth)."""
 
@@ -41,6 +43,15 @@ def register(subparsers: Any) -> None:
         default=None,
         help="distribution model the written file selects (default: the base file's)",
     )
+    p.add_argument(
+        "--validation",
+        nargs="+",
+        type=Path,
+        default=[],
+        metavar="RUN",
+        help="runs with truth the coefficients are not fitted on: the uncertainty's model part "
+        "gets the component its cross-validated band lacks on them (docs/calibration.md)",
+    )
     p.add_argument("--csv-map", type=Path, default=None, help="column map for CSV exports")
     add_progress_argument(p)
     p.set_defaults(func=run)
@@ -53,11 +64,13 @@ def run(args: argparse.Namespace) -> int:
 
     csv_map = load_csv_map(args.csv_map) if args.csv_map else None
     loaded = workflow.load(args.params, args.runs, csv_map, progress=args.progress)
+    validation = workflow.load(args.params, args.validation, csv_map, progress=args.progress)
     result = workflow.calibrate_runs(
         loaded.runs,
         loaded.params,
         per_wheelset=args.per_wheelset,
         distribution_model=args.distribution,
+        validation=validation.runs,
     )
     workflow.write_calibrated(result, args.params, args.output)
     print(f"calibrated on {len(loaded.runs)} run(s): {', '.join(result.runs)}")

@@ -5,13 +5,16 @@ Every published Q, Y, H and Y/Q carries a standard uncertainty u (k = 1; the
 (docs/estimator.md, "Uncertainty"):
 
 - the **model** part: what the balance, corrections and distribution miss,
-  taken from the calibration residuals (corrected estimate minus truth) per
-  wheelset, condition class and quantity (:data:`QUANTITIES`, outwards /
-  inwards as the estimator forms them). The class is what the estimator
-  itself sees: ``tangent`` (curve weight w = 0) or ``curve`` (w > 0). The
-  value stored is ``q95(|residual|) / 1.96``, the u whose normal band covers
-  95 % of the calibration residuals whatever their shape
-  (:func:`model_uncertainty_n`);
+  per wheelset, condition class and quantity (:data:`QUANTITIES`, outwards /
+  inwards as the estimator forms them), estimated out of sample by
+  evaluation.calibration.fit_uncertainty. The class is what the estimator
+  itself sees: ``tangent`` (curve weight w = 0) or ``curve`` (w > 0). Two
+  independent components, added in quadrature (:func:`root_sum_square`):
+  ``q95(|r|) / 1.96`` of the leave-runs-out residuals r of the calibration
+  runs (:func:`model_uncertainty_n`: the u whose normal band covers 95 % of
+  them whatever their shape), and the validation component, the smallest x
+  with which the band covers 95 % of the validation runs' residuals
+  (:func:`extra_component_n`);
 - the **sensor-noise** part, propagated through the linear balance
   (physics.md sections 3-4) from the white noise of one displacement sample
   (``conditioning.deflection_noise_m``, also through the Kalman rate filter
@@ -175,3 +178,35 @@ def model_uncertainty_n(residual: FloatArray) -> float:
     if r.size == 0:
         return 0.0
     return float(np.quantile(r, 0.95)) / COVERAGE_FACTOR_95
+
+
+def extra_component_n(residual: FloatArray, u: FloatArray) -> float:
+    """The smallest x >= 0 [N] for which ``|r| <= 1.96 sqrt(u^2 + x^2)`` holds for 95 % of
+    the finite (residual, u) pairs: the 95 % quantile of each sample's need
+    ``sqrt(max(0, (|r| / 1.96)^2 - u^2))``; 0 when there are none.
+
+    The component a band of standard uncertainty ``u`` lacks on runs it was not fitted
+    on (the validation component of evaluation.calibration.fit_uncertainty).
+    """
+    r = np.abs(np.asarray(residual, dtype=np.float64))
+    uu = np.asarray(u, dtype=np.float64)
+    ok = np.isfinite(r) & np.isfinite(uu)
+    if not ok.any():
+        return 0.0
+    need = np.sqrt(np.maximum((r[ok] / COVERAGE_FACTOR_95) ** 2 - uu[ok] ** 2, 0.0))
+    return float(np.quantile(need, 0.95))
+
+
+def root_sum_square(a: ModelUncertainty, b: ModelUncertainty) -> ModelUncertainty:
+    """Per class and quantity ``sqrt(a^2 + b^2)`` (two independent components)."""
+
+    def rss(x: Five, y: Five) -> Five:
+        return (
+            math.hypot(x[0], y[0]),
+            math.hypot(x[1], y[1]),
+            math.hypot(x[2], y[2]),
+            math.hypot(x[3], y[3]),
+            math.hypot(x[4], y[4]),
+        )
+
+    return ModelUncertainty(rss(a.tangent, b.tangent), rss(a.curve, b.curve))

@@ -18,12 +18,23 @@ From runs that carry truth:
      ``Y_in - (1 - w) H_f s_in = (w^2 Q_in_f) (b . c)`` (saturation at mu not
      modelled in the fit).
 
-3. with the calibrated coefficients, the model part of the uncertainty
-   (core/uncertainty.py): per wheelset, condition class (tangent: w = 0,
-   curve: w > 0) and quantity, ``q95(|corrected estimate - truth|) / 1.96``
-   over the calibration runs (the first ``skip_start_s`` of each left out, as
-   the evaluation does). The calibration runs are noise-free, so the sensor
-   noise is not in these residuals; the estimator adds it, propagated.
+3. for exactly those coefficients, the model part of the uncertainty
+   (core/uncertainty.py) per wheelset, condition class (tangent: w = 0,
+   curve: w > 0) and quantity, estimated out of sample (:func:`fit_uncertainty`;
+   the first ``skip_start_s`` of each run left out, as the evaluation does):
+
+   * **cross-validated**: leave-runs-out over the calibration runs (run i in
+     fold ``i mod 10``); each fold refits the coefficients (same bases, model,
+     per-wheelset blocks) without its runs and judges them;
+     ``q95(|out-of-fold residual|) / 1.96``. The calibration runs are noise-free,
+     so the sensor noise is not in these residuals; the estimator adds it, propagated;
+   * **validation component** (with validation runs: ``calibrate --validation``,
+     the demo): what that band still lacks on runs of conditions the calibration
+     never shows (sensor noise and bias, irregular track, friction, radii and
+     rates off the grid): per class and quantity, pooled over the runs and
+     wheelsets, the smallest x for which ``sqrt(u^2 + x^2)`` covers 95 % of their
+     residuals (:func:`~wr_force_monitor.core.uncertainty.extra_component_n`),
+     added in quadrature to every wheelset's cross-validated part.
 
 Everything is expressed in the estimator's own V, R, d, w and outer/inner
 (from its curvature estimate), so the fitted coefficients act at run time on
@@ -57,7 +68,9 @@ from wr_force_monitor.core.uncertainty import (
     QUANTITIES,
     ModelUncertainty,
     UncertaintyParams,
+    extra_component_n,
     model_uncertainty_n,
+    root_sum_square,
 )
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S
@@ -116,40 +129,53 @@ class CalibrationResult:
     skipped: tuple[str, ...]  # fits that could not be made, with the reason
     runs: tuple[str, ...]
     fitted_models: tuple[str, ...]  # distribution models whose default coefficients were fitted
+    uncertainty: UncertaintyFit
+
+
+def run_samples(run: RunData, params: MonitorParams) -> dict[str, Samples]:
+    """Wheelset id -> samples of one run (uncorrected estimate and truth); they do not
+    depend on the coefficients, so the cross-validation gathers them once."""
+    out: dict[str, Samples] = {}
+    threshold = params.estimator.distribution.canted_threshold_mm
+    s0 = params.vehicle.rail_centre_distance_m
+    for wid, est in run.estimate(params).items():
+        truth = run.truth[wid]
+        right = np.asarray(est.outer_is_right, dtype=bool)
+        sgn = np.where(right, -1.0, 1.0)
+        phi = np.asarray(run.recording.signals[wid].cant_angle, dtype=np.float64)
+        canted = is_canted(np.where(np.isfinite(phi), phi, 0.0), s0, threshold)
+        out[wid] = Samples(
+            speed_kmh=est.speed_kmh,
+            radius_m=est.radius_m,
+            deficiency_mm=est.deficiency_mm,
+            weight=est.weight,
+            canted=canted,
+            H_out=sgn * est.H_unc,
+            Q_out=np.where(right, est.Q_R_unc, est.Q_L_unc),
+            Q_in=np.where(right, est.Q_L_unc, est.Q_R_unc),
+            H_out_ref=sgn * truth.H,
+            Q_out_ref=np.where(right, truth.Q_R, truth.Q_L),
+            Q_in_ref=np.where(right, truth.Q_L, truth.Q_R),
+            Y_out_ref=np.where(right, -truth.Y_R, truth.Y_L),
+            Y_in_ref=np.where(right, -truth.Y_L, truth.Y_R),
+        )
+    return out
+
+
+def pool_samples(per_run: Sequence[dict[str, Samples]]) -> dict[str, Samples]:
+    """Wheelset id -> the samples of every run pooled."""
+    per_ws: dict[str, list[Samples]] = {}
+    for samples in per_run:
+        for wid, s in samples.items():
+            per_ws.setdefault(wid, []).append(s)
+    if not per_ws:
+        raise InputDataError("calibration needs at least one run with wheelsets")
+    return {wid: Samples.concat(parts) for wid, parts in per_ws.items()}
 
 
 def gather_samples(runs: Sequence[RunData], params: MonitorParams) -> dict[str, Samples]:
     """Wheelset id -> pooled samples of every run (uncorrected estimate and truth)."""
-    per_ws: dict[str, list[Samples]] = {}
-    threshold = params.estimator.distribution.canted_threshold_mm
-    s0 = params.vehicle.rail_centre_distance_m
-    for run in runs:
-        for wid, est in run.estimate(params).items():
-            truth = run.truth[wid]
-            right = np.asarray(est.outer_is_right, dtype=bool)
-            sgn = np.where(right, -1.0, 1.0)
-            phi = np.asarray(run.recording.signals[wid].cant_angle, dtype=np.float64)
-            canted = is_canted(np.where(np.isfinite(phi), phi, 0.0), s0, threshold)
-            per_ws.setdefault(wid, []).append(
-                Samples(
-                    speed_kmh=est.speed_kmh,
-                    radius_m=est.radius_m,
-                    deficiency_mm=est.deficiency_mm,
-                    weight=est.weight,
-                    canted=canted,
-                    H_out=sgn * est.H_unc,
-                    Q_out=np.where(right, est.Q_R_unc, est.Q_L_unc),
-                    Q_in=np.where(right, est.Q_L_unc, est.Q_R_unc),
-                    H_out_ref=sgn * truth.H,
-                    Q_out_ref=np.where(right, truth.Q_R, truth.Q_L),
-                    Q_in_ref=np.where(right, truth.Q_L, truth.Q_R),
-                    Y_out_ref=np.where(right, -truth.Y_R, truth.Y_L),
-                    Y_in_ref=np.where(right, -truth.Y_L, truth.Y_R),
-                )
-            )
-    if not per_ws:
-        raise InputDataError("calibration needs at least one run with wheelsets")
-    return {wid: Samples.concat(parts) for wid, parts in per_ws.items()}
+    return pool_samples([run_samples(r, params) for r in runs])
 
 
 def _fit(
@@ -303,20 +329,20 @@ def fit_distribution(
     return DistributionSet(sets["non_canted"], sets["canted"], creep), fits, skipped, fitted
 
 
-def calibrate(
-    runs: Sequence[RunData],
-    base: MonitorParams,
-    *,
-    per_wheelset: bool = False,
-    distribution_model: str | None = None,
-) -> CalibrationResult:
-    """Fit corrections, then distribution coefficients; returns complete parameters."""
-    if not runs:
-        raise InputDataError("calibration needs at least one run")
-    model = distribution_model or base.estimator.distribution.model
-    if model not in DISTRIBUTION_MODELS:
-        raise InputDataError(f"distribution model {model!r} is not one of {DISTRIBUTION_MODELS}")
-    samples = gather_samples(runs, base)
+@dataclass(frozen=True)
+class Coefficients:
+    """The fitted coefficients of :func:`fit_coefficients` (no provenance, no uncertainty)."""
+
+    params: MonitorParams
+    fits: tuple[Fit, ...]
+    skipped: tuple[str, ...]
+    fitted_models: tuple[str, ...]
+
+
+def fit_coefficients(
+    samples: dict[str, Samples], base: MonitorParams, *, per_wheelset: bool, model: str
+) -> Coefficients:
+    """Corrections, then distribution coefficients, from pooled samples (steps 1-2)."""
     pooled = Samples.concat(list(samples.values()))
     cp = base.estimator.corrections
     dp = base.estimator.distribution
@@ -361,14 +387,43 @@ def calibrate(
         default=default_ds,
         per_wheelset=per_ds,
     )
-    params = calibrated_for(
+    return Coefficients(
         with_estimator(base, corrections=new_cp, distribution=new_dp),
-        [r.name for r in runs],
-        "calibrate",
+        tuple(fits),
+        tuple(skipped),
+        tuple(fitted),
     )
-    params = with_uncertainty(runs, params, per_wheelset=per_wheelset)
+
+
+def calibrate(
+    runs: Sequence[RunData],
+    base: MonitorParams,
+    *,
+    per_wheelset: bool = False,
+    distribution_model: str | None = None,
+    validation: Sequence[RunData] = (),
+) -> CalibrationResult:
+    """Fit corrections, then distribution coefficients, then the uncertainty's model part
+    (cross-validated on ``runs``, and its validation component on ``validation`` if any);
+    returns complete parameters."""
+    if not runs:
+        raise InputDataError("calibration needs at least one run")
+    model = distribution_model or base.estimator.distribution.model
+    if model not in DISTRIBUTION_MODELS:
+        raise InputDataError(f"distribution model {model!r} is not one of {DISTRIBUTION_MODELS}")
+    per_run = [run_samples(r, base) for r in runs]
+    co = fit_coefficients(pool_samples(per_run), base, per_wheelset=per_wheelset, model=model)
+    params = calibrated_for(co.params, [r.name for r in runs], "calibrate")
+    uf = fit_uncertainty(
+        runs, params, per_wheelset=per_wheelset, validation=validation, samples=per_run
+    )
     return CalibrationResult(
-        params, tuple(fits), tuple(skipped), tuple(r.name for r in runs), tuple(fitted)
+        with_estimator(params, uncertainty=uf.params),
+        co.fits,
+        co.skipped + uf.notes,
+        tuple(r.name for r in runs),
+        co.fitted_models,
+        uf,
     )
 
 
@@ -388,42 +443,128 @@ def calibrated_for(params: MonitorParams, runs: Sequence[str], how: str) -> Moni
 UNCERTAINTY_SKIP_START_S = DEFAULT_SKIP_START_S
 
 
-def residuals(
-    runs: Sequence[RunData], params: MonitorParams, skip_start_s: float = UNCERTAINTY_SKIP_START_S
-) -> dict[str, dict[str, dict[str, FloatArray]]]:
-    """Wheelset -> class -> quantity -> corrected estimate minus truth [N] (outer/inner
-    as the estimator forms them), pooled over the runs."""
-    parts: dict[str, dict[str, dict[str, list[FloatArray]]]] = {}
-    for run in runs:
-        for wid, est in run.estimate(params).items():
-            truth = run.truth[wid]
-            right = np.asarray(est.outer_is_right, dtype=bool)
-            sgn = np.where(right, -1.0, 1.0)
-            ref = {
-                "H": sgn * truth.H,
-                "Q_out": np.where(right, truth.Q_R, truth.Q_L),
-                "Q_in": np.where(right, truth.Q_L, truth.Q_R),
-                "Y_out": np.where(right, -truth.Y_R, truth.Y_L),
-                "Y_in": np.where(right, -truth.Y_L, truth.Y_R),
-            }
-            value = {
-                "H": est.H_out,
-                "Q_out": est.Q_out,
-                "Q_in": est.Q_in,
-                "Y_out": est.Y_out,
-                "Y_in": est.Y_in,
-            }
-            t = np.asarray(est.t_s, dtype=np.float64)
-            used = est.valid & (t >= t[0] + skip_start_s) if t.size else est.valid
-            curved = np.asarray(est.weight) > 0.0
-            for cls, mask in zip(CONDITION_CLASSES, (used & ~curved, used & curved), strict=True):
-                into = parts.setdefault(wid, {}).setdefault(cls, {})
-                for q in QUANTITIES:
-                    into.setdefault(q, []).append((value[q] - ref[q])[mask])
+#: Folds of the leave-runs-out cross-validation of the model part (run i is in fold i mod K).
+UNCERTAINTY_FOLDS = 10
+
+#: wheelset -> class -> quantity -> values pooled over runs
+PerClass = dict[str, dict[str, dict[str, FloatArray]]]
+
+
+def _run_residuals(
+    run: RunData, params: MonitorParams, skip_start_s: float
+) -> dict[str, dict[str, dict[str, tuple[FloatArray, FloatArray]]]]:
+    """Wheelset -> class -> quantity -> (corrected estimate minus truth [N], published u [N])
+    of one run, outer/inner as the estimator forms them."""
+    out: dict[str, dict[str, dict[str, tuple[FloatArray, FloatArray]]]] = {}
+    for wid, est in run.estimate(params).items():
+        truth = run.truth[wid]
+        right = np.asarray(est.outer_is_right, dtype=bool)
+        sgn = np.where(right, -1.0, 1.0)
+        ref = {
+            "H": sgn * truth.H,
+            "Q_out": np.where(right, truth.Q_R, truth.Q_L),
+            "Q_in": np.where(right, truth.Q_L, truth.Q_R),
+            "Y_out": np.where(right, -truth.Y_R, truth.Y_L),
+            "Y_in": np.where(right, -truth.Y_L, truth.Y_R),
+        }
+        value = {
+            "H": est.H_out,
+            "Q_out": est.Q_out,
+            "Q_in": est.Q_in,
+            "Y_out": est.Y_out,
+            "Y_in": est.Y_in,
+        }
+        u = {
+            "H": est.u_H,
+            "Q_out": np.where(right, est.u_Q_R, est.u_Q_L),
+            "Q_in": np.where(right, est.u_Q_L, est.u_Q_R),
+            "Y_out": np.where(right, est.u_Y_R, est.u_Y_L),
+            "Y_in": np.where(right, est.u_Y_L, est.u_Y_R),
+        }
+        t = np.asarray(est.t_s, dtype=np.float64)
+        used = est.valid & (t >= t[0] + skip_start_s) if t.size else est.valid
+        curved = np.asarray(est.weight) > 0.0
+        per_cls = out.setdefault(wid, {})
+        for cls, mask in zip(CONDITION_CLASSES, (used & ~curved, used & curved), strict=True):
+            per_cls[cls] = {q: ((value[q] - ref[q])[mask], u[q][mask]) for q in QUANTITIES}
+    return out
+
+
+def _pool(
+    parts: Sequence[dict[str, dict[str, dict[str, tuple[FloatArray, FloatArray]]]]], which: int
+) -> PerClass:
+    into: dict[str, dict[str, dict[str, list[FloatArray]]]] = {}
+    for part in parts:
+        for wid, per_cls in part.items():
+            for cls, per_q in per_cls.items():
+                for q, pair in per_q.items():
+                    into.setdefault(wid, {}).setdefault(cls, {}).setdefault(q, []).append(
+                        pair[which]
+                    )
     return {
         wid: {cls: {q: np.concatenate(v) for q, v in per_q.items()} for cls, per_q in c.items()}
-        for wid, c in parts.items()
+        for wid, c in into.items()
     }
+
+
+def residuals(
+    runs: Sequence[RunData], params: MonitorParams, skip_start_s: float = UNCERTAINTY_SKIP_START_S
+) -> PerClass:
+    """Wheelset -> class -> quantity -> corrected estimate minus truth [N] (outer/inner
+    as the estimator forms them), pooled over the runs (in-sample when ``params`` was
+    fitted on them)."""
+    return _pool([_run_residuals(r, params, skip_start_s) for r in runs], 0)
+
+
+@dataclass(frozen=True)
+class CrossValidated:
+    residuals: PerClass  # out of fold where the fold could be fitted
+    folds: int  # folds fitted; 0: none (the residuals are in-sample)
+    notes: tuple[str, ...]
+
+
+def cross_validated_residuals(
+    runs: Sequence[RunData],
+    params: MonitorParams,
+    *,
+    per_wheelset: bool,
+    samples: Sequence[dict[str, Samples]] | None = None,
+    skip_start_s: float = UNCERTAINTY_SKIP_START_S,
+) -> CrossValidated:
+    """Leave-runs-out residuals: run i is left out of fold ``i mod K`` (K =
+    :data:`UNCERTAINTY_FOLDS`, at most one fold per run); each fold refits the
+    coefficients of ``params`` (its bases, distribution model and, with
+    ``per_wheelset``, per-wheelset blocks) on the other runs and judges the left-out
+    runs with them. A fold whose refit is ill-posed (too few runs of another speed or
+    curve left) judges its runs with ``params`` itself (in-sample) and says so."""
+    per_run = list(samples) if samples is not None else [run_samples(r, params) for r in runs]
+    k = min(UNCERTAINTY_FOLDS, len(runs))
+    model = params.estimator.distribution.model
+    parts = []
+    notes: list[str] = []
+    fitted = 0
+    for fold in range(k if k >= 2 else 0):
+        held = [i for i in range(len(runs)) if i % k == fold]
+        train = [per_run[i] for i in range(len(runs)) if i % k != fold]
+        try:
+            fold_params = fit_coefficients(
+                pool_samples(train), params, per_wheelset=per_wheelset, model=model
+            ).params
+            fitted += 1
+        except InputDataError as exc:
+            notes.append(
+                f"uncertainty: cross-validation fold {fold + 1} of {k} "
+                f"({', '.join(runs[i].name for i in held)} left out) cannot be refitted "
+                f"({exc}); those runs are judged in-sample"
+            )
+            fold_params = params
+        parts += [_run_residuals(runs[i], fold_params, skip_start_s) for i in held]
+    if k < 2:
+        notes.append(
+            "uncertainty: one calibration run, no cross-validation; the model part is in-sample"
+        )
+        parts = [_run_residuals(r, params, skip_start_s) for r in runs]
+    return CrossValidated(_pool(parts, 0), fitted, tuple(notes))
 
 
 def _model_uncertainty(per_class: dict[str, dict[str, FloatArray]]) -> ModelUncertainty:
@@ -434,26 +575,95 @@ def _model_uncertainty(per_class: dict[str, dict[str, FloatArray]]) -> ModelUnce
     return ModelUncertainty(**values)  # type: ignore[arg-type]
 
 
-def fit_uncertainty(
-    runs: Sequence[RunData], params: MonitorParams, *, per_wheelset: bool
-) -> UncertaintyParams:
-    """The model part of the uncertainty from the runs' residuals (module docstring, 3.)."""
-    res = residuals(runs, params)
+def _from_residuals(res: PerClass, params: MonitorParams, per_wheelset: bool) -> UncertaintyParams:
     pooled = {
         cls: {q: np.concatenate([res[w][cls][q] for w in res]) for q in QUANTITIES}
         for cls in CONDITION_CLASSES
     }
-    base = params.estimator.uncertainty
     per = {wid: _model_uncertainty(r) for wid, r in res.items()} if per_wheelset else {}
     return UncertaintyParams(
-        accelerometer_noise_m_s2=base.accelerometer_noise_m_s2,
+        accelerometer_noise_m_s2=params.estimator.uncertainty.accelerometer_noise_m_s2,
         default=_model_uncertainty(pooled),
         per_wheelset=per,
     )
 
 
+def validation_component(
+    runs: Sequence[RunData],
+    params: MonitorParams,
+    skip_start_s: float = UNCERTAINTY_SKIP_START_S,
+) -> ModelUncertainty:
+    """Per class and quantity, the component the band of ``params`` lacks on ``runs``:
+    :func:`~wr_force_monitor.core.uncertainty.extra_component_n` of their residuals and
+    published u, pooled over runs and wheelsets."""
+    parts = [_run_residuals(r, params, skip_start_s) for r in runs]
+    res, u = _pool(parts, 0), _pool(parts, 1)
+    values = {
+        cls: tuple(
+            extra_component_n(
+                np.concatenate([res[w][cls][q] for w in res]),
+                np.concatenate([u[w][cls][q] for w in u]),
+            )
+            for q in QUANTITIES
+        )
+        for cls in CONDITION_CLASSES
+    }
+    return ModelUncertainty(**values)  # type: ignore[arg-type]
+
+
+@dataclass(frozen=True)
+class UncertaintyFit:
+    """The model part written (``params``) and how it was made (module docstring, 3.)."""
+
+    params: UncertaintyParams
+    in_sample: UncertaintyParams  # from the residuals of the final fit, for comparison
+    cross_validated: UncertaintyParams
+    folds: int
+    validation: ModelUncertainty | None  # None: no validation runs given
+    validation_runs: tuple[str, ...]
+    notes: tuple[str, ...]
+
+
+def fit_uncertainty(
+    runs: Sequence[RunData],
+    params: MonitorParams,
+    *,
+    per_wheelset: bool,
+    validation: Sequence[RunData] = (),
+    samples: Sequence[dict[str, Samples]] | None = None,
+) -> UncertaintyFit:
+    """The model part of the uncertainty for exactly the coefficients of ``params``
+    (module docstring, 3.): cross-validated on the calibration ``runs``, then combined
+    with the validation component of the ``validation`` runs, if any."""
+    cv = cross_validated_residuals(runs, params, per_wheelset=per_wheelset, samples=samples)
+    in_sample = _from_residuals(residuals(runs, params), params, per_wheelset)
+    cross = _from_residuals(cv.residuals, params, per_wheelset)
+    extra = None
+    final = cross
+    if validation:
+        extra = validation_component(validation, with_estimator(params, uncertainty=cross))
+        final = replace(
+            cross,
+            default=root_sum_square(cross.default, extra),
+            per_wheelset={w: root_sum_square(m, extra) for w, m in cross.per_wheelset.items()},
+        )
+    return UncertaintyFit(
+        final,
+        in_sample,
+        cross,
+        cv.folds,
+        extra,
+        tuple(r.name for r in validation),
+        cv.notes,
+    )
+
+
 def with_uncertainty(
-    runs: Sequence[RunData], params: MonitorParams, *, per_wheelset: bool
+    runs: Sequence[RunData],
+    params: MonitorParams,
+    *,
+    per_wheelset: bool,
+    validation: Sequence[RunData] = (),
 ) -> MonitorParams:
     """``params`` with the model part of the uncertainty fitted for exactly its coefficients.
 
@@ -461,25 +671,40 @@ def with_uncertainty(
     the demo applies it again to the candidate it chose (another distribution model, or
     without per-wheelset blocks, has other residuals than the fit it was derived from).
     ``per_wheelset``: a block per wheelset besides the default, as ``calibrate
-    --per-wheelset`` writes.
+    --per-wheelset`` writes; ``validation``: the runs the validation component is taken on.
     """
-    return with_estimator(
-        params, uncertainty=fit_uncertainty(runs, params, per_wheelset=per_wheelset)
-    )
+    uf = fit_uncertainty(runs, params, per_wheelset=per_wheelset, validation=validation)
+    return with_estimator(params, uncertainty=uf.params)
 
 
 def uncertainty_table(params: MonitorParams) -> str:
     """The model part of the uncertainty [N] per wheelset and class (the default first)."""
-    u = params.estimator.uncertainty
-    lines = [
-        f"{'uncertainty (model part) [N]':<30} {'class':<8} "
-        + " ".join(f"{q:>7}" for q in QUANTITIES)
-    ]
+    return _model_table("uncertainty (model part) [N]", params.estimator.uncertainty)
+
+
+def _model_table(title: str, u: UncertaintyParams) -> str:
+    lines = [f"{title:<34} {'class':<8} " + " ".join(f"{q:>7}" for q in QUANTITIES)]
     for name, mu in (("default", u.default), *u.per_wheelset.items()):
         for cls in CONDITION_CLASSES:
             vals = " ".join(f"{x:7.0f}" for x in getattr(mu, cls))
-            lines.append(f"{name:<30} {cls:<8} {vals}")
+            lines.append(f"{name:<34} {cls:<8} {vals}")
     return "\n".join(lines)
+
+
+def uncertainty_budget(uf: UncertaintyFit) -> str:
+    """How the model part was made: in-sample (not used), cross-validated, the validation
+    component and the model part written [N]."""
+    parts = [
+        _model_table("in-sample (for comparison) [N]", replace(uf.in_sample, per_wheelset={})),
+        _model_table(
+            f"cross-validated ({uf.folds} folds) [N]", replace(uf.cross_validated, per_wheelset={})
+        ),
+    ]
+    if uf.validation is not None:
+        v = UncertaintyParams(default=uf.validation)
+        parts.append(_model_table(f"validation component ({len(uf.validation_runs)} runs) [N]", v))
+    parts.append(_model_table("uncertainty (model part) [N]", uf.params))
+    return "\n".join(parts)
 
 
 def with_correction_basis(
@@ -522,4 +747,4 @@ def fit_table(result: CalibrationResult) -> str:
         )
     for s in result.skipped:
         lines.append(f"skipped: {s}")
-    return "\n".join(lines) + "\n" + uncertainty_table(result.params)
+    return "\n".join(lines) + "\n" + uncertainty_budget(result.uncertainty)

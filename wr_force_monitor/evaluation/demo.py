@@ -19,6 +19,7 @@ from wr_force_monitor.config.params import (
     load_params,
     original_mapping,
     params_to_yaml,
+    with_estimator,
 )
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.evaluation.alarm_plots import plot_alarm_timeline
@@ -36,14 +37,15 @@ from wr_force_monitor.evaluation.calibration import (
     calibrate,
     calibrated_for,
     fit_table,
+    fit_uncertainty,
     global_only,
-    uncertainty_table,
+    uncertainty_budget,
     with_correction_basis,
     with_distribution_model,
-    with_uncertainty,
 )
 from wr_force_monitor.evaluation.campaign import RunSpec, ensure_runs
 from wr_force_monitor.evaluation.compare import RunEvaluation, evaluate_run, write_json
+from wr_force_monitor.evaluation.conditions import goals_of
 from wr_force_monitor.evaluation.coverage import coverage_table, evaluation_coverage, pooled
 from wr_force_monitor.evaluation.plots import compact_figures
 from wr_force_monitor.evaluation.report import ReportSection, img_tag, write_report
@@ -176,20 +178,31 @@ def run_campaign(
         if math.isfinite(s) and s > scores[chosen][0]:
             chosen = name
     # the uncertainty's model part again, for the chosen coefficients (calibrate fitted it for
-    # its own per-wheelset paper fit); per wheelset when the candidate is, as calibrate does
-    params = with_uncertainty(
-        cal_runs,
-        calibrated_for(
-            pool[chosen],
-            [s.name for s in cal],
-            f"demo ({chosen}; chosen on validation runs {', '.join(s.name for s in val)})",
-        ),
-        per_wheelset=bool(pool[chosen].estimator.corrections.per_wheelset),
+    # its own per-wheelset paper fit); per wheelset when the candidate is, as calibrate does;
+    # cross-validated on the calibration runs, its validation component on the validation
+    # runs of the classes with accuracy goals (docs/evaluation.md, "Uncertainty")
+    unc_val = [runs[s.name] for s in val if goals_of(s.condition)]
+    chosen_params = calibrated_for(
+        pool[chosen],
+        [s.name for s in cal],
+        f"demo ({chosen}; chosen on validation runs {', '.join(s.name for s in val)})",
     )
+    unc = fit_uncertainty(
+        cal_runs,
+        chosen_params,
+        per_wheelset=bool(pool[chosen].estimator.corrections.per_wheelset),
+        validation=unc_val,
+    )
+    params = with_estimator(chosen_params, uncertainty=unc.params)
     say(candidate_table(scores, chosen))
     say()
-    say(f"Uncertainty of the chosen candidate ({chosen}), fitted on the calibration runs:")
-    say(uncertainty_table(params))
+    say(
+        f"Uncertainty of the chosen candidate ({chosen}): cross-validated on the calibration "
+        f"runs, validation component on {', '.join(r.name for r in unc_val) or 'no run'}:"
+    )
+    say(uncertainty_budget(unc))
+    for note in unc.notes:
+        say(f"  {note}")
     say()
     conditions = {s.name: s.condition for s in specs}
     say("Validation runs, chosen candidate (worst wheelset, corrected):")
@@ -204,8 +217,9 @@ def run_campaign(
             f"# Base parameters: {params_path.name}",
             f"# Calibrated on: {', '.join(s.name for s in cal)}",
             f"# Chosen on validation runs ({', '.join(s.name for s in val)}): {chosen}",
-            "# Uncertainty (model part): evaluation.calibration.with_uncertainty on the",
-            "# calibration runs, for the chosen candidate's coefficients.",
+            "# Uncertainty (model part): evaluation.calibration.fit_uncertainty for the chosen",
+            "# candidate's coefficients: cross-validated on the calibration runs, validation",
+            f"# component on {', '.join(r.name for r in unc_val) or 'no run'}.",
         ]
     )
     calibrated.write_text(params_to_yaml(params, original_mapping(params_path), header=header))

@@ -28,6 +28,12 @@ def calibrated_yaml(result: CalibrationResult, base_path: Path) -> str:
             f"# Base parameters: {base_path}",
             f"# Calibration runs: {', '.join(result.runs)}",
             f"# Distribution model: {result.params.estimator.distribution.model}",
+            "# Uncertainty (model part): cross-validated on the calibration runs"
+            + (
+                f", validation component on {', '.join(result.uncertainty.validation_runs)}"
+                if result.uncertainty.validation_runs
+                else " (no validation runs)"
+            ),
         ]
     )
     return params_to_yaml(result.params, original_mapping(base_path), header=header)
@@ -67,8 +73,15 @@ def calibrate_runs(
     *,
     per_wheelset: bool,
     distribution_model: str | None,
+    validation: Sequence[RunData] = (),
 ) -> CalibrationResult:
-    return calibrate(runs, base, per_wheelset=per_wheelset, distribution_model=distribution_model)
+    return calibrate(
+        runs,
+        base,
+        per_wheelset=per_wheelset,
+        distribution_model=distribution_model,
+        validation=validation,
+    )
 
 
 def evaluate_runs(

@@ -17,6 +17,7 @@ from wr_force_monitor.core.estimator import (
 )
 from wr_force_monitor.core.uncertainty import (
     COVERAGE_FACTOR_95,
+    CURVE_CLASS_MIN_WEIGHT,
     ModelUncertainty,
     SensorNoise,
     UncertaintyParams,
@@ -175,16 +176,18 @@ def test_stream_equals_batch_bitwise(k: float, wheelset: str) -> None:
         np.testing.assert_array_equal([getattr(o, f) for o in outs], getattr(e, f), err_msg=f)
     np.testing.assert_array_equal([o.safety.levels for o in outs], e.safety.levels)
     np.testing.assert_array_equal([o.safety.ratios for o in outs], e.safety.ratios)
-    # the classes: tangent where the curve weight is 0, curve elsewhere; outer = right here
+    # the classes: tangent up to the class's curve weight, curve above; outer = right here
     wu = wheelset_uncertainty(p, wheelset)
     w, ok = e.weight, e.valid
-    assert np.all(e.u_H[ok & (w == 0)] == wu.tangent[0])
-    assert np.all(e.u_H[ok & (w > 0)] == wu.curve[0])
-    right = ok & (w > 0) & e.outer_is_right
+    lim = CURVE_CLASS_MIN_WEIGHT
+    assert np.any(ok & (w > 0) & (w <= lim)) and np.any(ok & (w > lim))
+    assert np.all(e.u_H[ok & (w <= lim)] == wu.tangent[0])
+    assert np.all(e.u_H[ok & (w > lim)] == wu.curve[0])
+    right = ok & (w > lim) & e.outer_is_right
     assert np.all(e.u_Q_R[right] == wu.curve[1])
     assert np.all(np.isnan(e.u_H[~ok]))
     # Y on tangent track: model part and the load share of H's noise (paper model here)
-    tan = ok & (w == 0)
+    tan = ok & (w <= lim)
     share_r = e.Q_R[tan] / (e.Q_L[tan] + e.Q_R[tan])
     expect = np.sqrt(wu.tangent[3] ** 2 + (share_r * wu.noise_y) ** 2)
     np.testing.assert_allclose(e.u_Y_R[tan], expect, rtol=1e-12)

@@ -14,7 +14,11 @@ from test.evaluation import synthetic as syn
 from wr_force_monitor.cli.main import main
 from wr_force_monitor.config.params import with_estimator
 from wr_force_monitor.core.estimator import WheelsetEstimate, estimate_wheelset
-from wr_force_monitor.core.uncertainty import COVERAGE_FACTOR_95, UncertaintyParams
+from wr_force_monitor.core.uncertainty import (
+    COVERAGE_FACTOR_95,
+    CURVE_CLASS_MIN_WEIGHT,
+    UncertaintyParams,
+)
 from wr_force_monitor.evaluation.calibration import validation_component
 from wr_force_monitor.evaluation.coverage import Coverage, coverage_table, pooled, run_coverage
 from wr_force_monitor.evaluation.truth import WheelsetTruth
@@ -88,12 +92,12 @@ def _erroneous_run(seed: int) -> _Run:
     e = estimate_wheelset(p.estimator, "ws1", _run(3000, 3))
     n = len(e.t_s)
     rng = np.random.default_rng(seed)
-    scale = np.where(e.weight > 0.0, 1.0, 0.2)
+    scale = np.where(e.weight > CURVE_CLASS_MIN_WEIGHT, 1.0, 0.2)
 
     def err(s_n: float) -> np.ndarray:
         return s_n * scale * rng.laplace(0.0, 1.0, n)
 
-    curved = e.weight > 0.0
+    curved = e.weight > CURVE_CLASS_MIN_WEIGHT
     truth = WheelsetTruth(
         Q_L=e.Q_L + err(300.0),
         Q_R=e.Q_R + err(300.0),

@@ -58,6 +58,7 @@ from wr_force_monitor.core.track import (
     speed_kmh,
 )
 from wr_force_monitor.core.uncertainty import (
+    CURVE_CLASS_MIN_WEIGHT,
     Five,
     UncertaintyParams,
     combined,
@@ -687,7 +688,7 @@ def _uncertainties(
 ) -> dict[str, FloatArray]:
     """Per sample: the class's uncertainties on the left / right wheel, and of Y/Q."""
     w = np.asarray(out["weight"])
-    curved = w > 0.0
+    curved = w > CURVE_CLASS_MIN_WEIGHT
 
     def pick(i: int) -> FloatArray:
         return np.where(good, np.where(curved, wu.curve[i], wu.tangent[i]), np.nan)
@@ -939,7 +940,7 @@ class StreamingEstimator:
         distance = self._distance
         if good:
             wu = self._u
-            u_h, u_qo, u_qi, m_yo, m_yi = wu.curve if w > 0.0 else wu.tangent
+            u_h, u_qo, u_qi, m_yo, m_yi = wu.curve if w > CURVE_CLASS_MIN_WEIGHT else wu.tangent
             q_out, q_in = (Q_R, Q_L) if right else (Q_L, Q_R)
             q_sum = q_out + q_in  # load_shares_scalar written out
             if q_sum != 0.0:

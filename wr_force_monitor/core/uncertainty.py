@@ -8,7 +8,8 @@ Every published Q, Y, H and Y/Q carries a standard uncertainty u (k = 1; the
   per wheelset, condition class and quantity (:data:`QUANTITIES`, outwards /
   inwards as the estimator forms them), estimated out of sample by
   evaluation.calibration.fit_uncertainty. The class is what the estimator
-  itself sees: ``tangent`` (curve weight w = 0) or ``curve`` (w > 0). Two
+  itself sees: ``tangent`` (curve weight w <= :data:`CURVE_CLASS_MIN_WEIGHT`)
+  or ``curve`` (above). Two
   independent components, added in quadrature (:func:`root_sum_square`):
   ``q95(|r|) / 1.96`` of the leave-runs-out residuals r of the calibration
   runs (:func:`model_uncertainty_n`: the u whose normal band covers 95 % of
@@ -53,8 +54,14 @@ FloatArray = npt.NDArray[np.float64]
 
 #: Quantities with a model uncertainty, in the estimator's outer/inner convention.
 QUANTITIES: tuple[str, ...] = ("H", "Q_out", "Q_in", "Y_out", "Y_in")
-#: Condition classes the estimator tells apart by itself: curve weight 0 or > 0.
+#: Condition classes the estimator tells apart by itself: curve weight up to or above
+#: :data:`CURVE_CLASS_MIN_WEIGHT`.
 CONDITION_CLASSES: tuple[str, ...] = ("tangent", "curve")
+#: Curve weight w (core.track.curve_weight, |kappa| R_full) above which a sample is in the
+#: ``curve`` class. Not 0: with sensor noise the estimated curvature, and so w, is never 0
+#: (on the validation runs' tangent track median w 0.01; every arc sample has w = 1); 0.1
+#: is an estimated radius of 10 km with the shipped R_full of 1000 m.
+CURVE_CLASS_MIN_WEIGHT = 0.1
 #: Two-sided 95 % coverage factor of a normal distribution.
 COVERAGE_FACTOR_95 = 1.959963984540054
 

@@ -19,8 +19,8 @@ From runs that carry truth:
      modelled in the fit).
 
 3. for exactly those coefficients, the model part of the uncertainty
-   (core/uncertainty.py) per wheelset, condition class (tangent: w = 0,
-   curve: w > 0) and quantity, estimated out of sample (:func:`fit_uncertainty`;
+   (core/uncertainty.py) per wheelset, condition class (tangent: w <= 0.1,
+   curve: above; core.uncertainty.CURVE_CLASS_MIN_WEIGHT) and quantity, estimated out of sample (:func:`fit_uncertainty`;
    the first ``skip_start_s`` of each run left out, as the evaluation does):
 
    * **cross-validated**: leave-runs-out over the calibration runs (run i in
@@ -65,6 +65,7 @@ from wr_force_monitor.core.surrogate import FitResult, LinearModel, fit_linear_m
 from wr_force_monitor.core.track import is_canted
 from wr_force_monitor.core.uncertainty import (
     CONDITION_CLASSES,
+    CURVE_CLASS_MIN_WEIGHT,
     QUANTITIES,
     ModelUncertainty,
     UncertaintyParams,
@@ -483,7 +484,7 @@ def _run_residuals(
         }
         t = np.asarray(est.t_s, dtype=np.float64)
         used = est.valid & (t >= t[0] + skip_start_s) if t.size else est.valid
-        curved = np.asarray(est.weight) > 0.0
+        curved = np.asarray(est.weight) > CURVE_CLASS_MIN_WEIGHT
         per_cls = out.setdefault(wid, {})
         for cls, mask in zip(CONDITION_CLASSES, (used & ~curved, used & curved), strict=True):
             per_cls[cls] = {q: ((value[q] - ref[q])[mask], u[q][mask]) for q in QUANTITIES}

@@ -174,11 +174,6 @@ def pool_samples(per_run: Sequence[dict[str, Samples]]) -> dict[str, Samples]:
     return {wid: Samples.concat(parts) for wid, parts in per_ws.items()}
 
 
-def gather_samples(runs: Sequence[RunData], params: MonitorParams) -> dict[str, Samples]:
-    """Wheelset id -> pooled samples of every run (uncorrected estimate and truth)."""
-    return pool_samples([run_samples(r, params) for r in runs])
-
-
 def _fit(
     basis: tuple[str, ...], s: Samples, target: FloatArray, scale: FloatArray, what: str
 ) -> FitResult:
@@ -676,11 +671,6 @@ def with_uncertainty(
     """
     uf = fit_uncertainty(runs, params, per_wheelset=per_wheelset, validation=validation)
     return with_estimator(params, uncertainty=uf.params)
-
-
-def uncertainty_table(params: MonitorParams) -> str:
-    """The model part of the uncertainty [N] per wheelset and class (the default first)."""
-    return _model_table("uncertainty (model part) [N]", params.estimator.uncertainty)
 
 
 def _model_table(title: str, u: UncertaintyParams) -> str:

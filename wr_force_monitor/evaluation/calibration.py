@@ -630,7 +630,14 @@ def fit_uncertainty(
 ) -> UncertaintyFit:
     """The model part of the uncertainty for exactly the coefficients of ``params``
     (module docstring, 3.): cross-validated on the calibration ``runs``, then combined
-    with the validation component of the ``validation`` runs, if any."""
+    with the validation component of the ``validation`` runs, if any.
+
+    The one step that makes the ``uncertainty`` block: :func:`calibrate` ends with it,
+    and the demo applies it again to the candidate it chose (another distribution model,
+    or without per-wheelset blocks, has other residuals than the fit it was derived
+    from). ``per_wheelset``: a block per wheelset besides the default, as ``calibrate
+    --per-wheelset`` writes; ``samples``: the runs' samples if already gathered.
+    """
     cv = cross_validated_residuals(runs, params, per_wheelset=per_wheelset, samples=samples)
     in_sample = _from_residuals(residuals(runs, params), params, per_wheelset)
     cross = _from_residuals(cv.residuals, params, per_wheelset)
@@ -652,25 +659,6 @@ def fit_uncertainty(
         tuple(r.name for r in validation),
         cv.notes,
     )
-
-
-def with_uncertainty(
-    runs: Sequence[RunData],
-    params: MonitorParams,
-    *,
-    per_wheelset: bool,
-    validation: Sequence[RunData] = (),
-) -> MonitorParams:
-    """``params`` with the model part of the uncertainty fitted for exactly its coefficients.
-
-    The one step that writes the ``uncertainty`` block: :func:`calibrate` ends with it, and
-    the demo applies it again to the candidate it chose (another distribution model, or
-    without per-wheelset blocks, has other residuals than the fit it was derived from).
-    ``per_wheelset``: a block per wheelset besides the default, as ``calibrate
-    --per-wheelset`` writes; ``validation``: the runs the validation component is taken on.
-    """
-    uf = fit_uncertainty(runs, params, per_wheelset=per_wheelset, validation=validation)
-    return with_estimator(params, uncertainty=uf.params)
 
 
 def _model_table(title: str, u: UncertaintyParams) -> str:

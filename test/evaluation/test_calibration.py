@@ -128,3 +128,17 @@ def test_hinge_knots_are_the_runs_radii_but_the_smallest(runs: list[RunData]) ->
     basis = piecewise_vertical_basis((300.0, 150.5))
     assert basis[-4:] == ("hinge_R300", "hinge_R150.5", "hinge_R300_d", "hinge_R150.5_d")
     assert LinearModel(basis, tuple(0.0 for _ in basis)).basis == basis  # every name known
+
+
+def test_cross_validation_refits_every_fold_or_says_why(runs: list[RunData], grid: Grid) -> None:
+    from wr_force_monitor.evaluation.calibration import cross_validated_residuals
+
+    res = calibrate(runs, grid.params, distribution_model="creep")
+    assert res.uncertainty.folds == len(runs) and not res.uncertainty.notes
+    assert res.uncertainty.validation is None and res.uncertainty.validation_runs == ()
+    # two runs at 15 km/h: the fold that keeps only one cannot fit the speed terms
+    two = [r for r in runs if r.name.startswith("g15")]
+    cv = cross_validated_residuals(two, res.params, per_wheelset=False)
+    assert cv.folds == 0 and len(cv.notes) == 2
+    assert "cannot be refitted" in cv.notes[0] and "judged in-sample" in cv.notes[0]
+    assert set(cv.residuals) == {"ws1", "ws2"}

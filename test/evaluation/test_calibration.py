@@ -107,7 +107,7 @@ def test_paper_family_recovers_known_coefficients() -> None:
     assert [f.name for f in fits] == ["distribution.canted.outer", "distribution.canted.inner"]
 
 
-def test_hinge_knots_are_the_runs_radii_but_the_smallest(runs: list[RunData]) -> None:
+def test_hinge_knots_are_the_radii_with_two_tighter_runs(runs: list[RunData]) -> None:
     from dataclasses import replace
 
     from wr_force_monitor.evaluation.calibration import hinge_knots_m, piecewise_vertical_basis
@@ -124,7 +124,8 @@ def test_hinge_knots_are_the_runs_radii_but_the_smallest(runs: list[RunData]) ->
         with_radius(base, "track: {lead_in_m: 20}"),  # tangent: no radius
         with_radius(base, ""),
     ]
-    assert hinge_knots_m(made) == (300.0, 150.5)
+    assert hinge_knots_m(made) == (300.0,)  # 150.5 has one tighter run only (89)
+    assert hinge_knots_m([*made, with_radius(base, "track: {radius_m: 60}")]) == (300.0, 150.5)
     basis = piecewise_vertical_basis((300.0, 150.5))
     assert basis[-4:] == ("hinge_R300", "hinge_R150.5", "hinge_R300_d", "hinge_R150.5_d")
     assert LinearModel(basis, tuple(0.0 for _ in basis)).basis == basis  # every name known

@@ -92,20 +92,28 @@ EXTENDED_LATERAL_BASIS: tuple[str, ...] = ("V2", "V2_over_R", "d", "inv_R")
 EXTENDED_VERTICAL_BASIS: tuple[str, ...] = ("1", "V", "V_over_R", "d", "inv_R", "R", "V_d")
 
 
-def hinge_knots_m(runs: list[RunData]) -> tuple[float, ...]:
-    """Knot radii of the piecewise bases: the radii of the runs' curves but the smallest [m].
+#: Runs with a tighter curve a knot needs (a hinge is fitted on the samples beyond its
+#: knot only: with one such run, a cross-validation fold that leaves it out has none).
+HINGE_SUPPORT_RUNS = 2
 
-    Read from each run's scenario (``track.radius_m``); the smallest radius is left
-    out, a hinge there would have no sample below its knot. Sorted, largest first.
+
+def hinge_knots_m(runs: Sequence[RunData]) -> tuple[float, ...]:
+    """Knot radii of the piecewise bases [m], largest first: the radii of the runs' curves
+    (``track.radius_m`` of each run's scenario) that at least ``HINGE_SUPPORT_RUNS`` runs
+    with a tighter curve lie beyond (so never the smallest radius).
     """
-    radii: set[float] = set()
+    radii: list[float] = []
     for run in runs:
         data = yaml.safe_load(run.scenario.get("yaml", "") or "{}")
         track = data.get("track") if isinstance(data, dict) else None
         radius = track.get("radius_m") if isinstance(track, dict) else None
         if isinstance(radius, int | float) and math.isfinite(radius) and radius > 0.0:
-            radii.add(float(radius))
-    return tuple(sorted(radii, reverse=True)[:-1])
+            radii.append(float(radius))
+    return tuple(
+        r
+        for r in sorted(set(radii), reverse=True)
+        if sum(1 for x in radii if x < r) >= HINGE_SUPPORT_RUNS
+    )
 
 
 def piecewise_vertical_basis(knots_m: tuple[float, ...]) -> tuple[str, ...]:

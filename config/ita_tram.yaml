@@ -279,7 +279,7 @@
               coefficients: [-0.01809704778256741, -1.0191362985980659, 0.00014251250013622613, 0.0010395337868933283,
                 -1.327088182776209e-05]
     safety: {window_length_m: 2.0, yq_limit_small_radius: 1.2, yq_limit_large_radius: 0.8, yq_radius_boundary_m: 250.0,
-      use_nadal_for_flange_climb: true, flange_climb_duration_s: 0.05, flange_climb_friction: 0.5, prudhomme_alpha: 1.0,
+      use_nadal_for_flange_climb: true, flange_climb_duration_s: 0.05, flange_climb_friction: 0.5, climb_split_friction: 0.5, prudhomme_alpha: 1.0,
       unloading_limit: 0.6, warn_fraction: 0.8, hysteresis_fraction: 0.05, min_speed_m_s: 0.5, alarm_coverage_factor: 0.0,
       override_standard_limits: false}
     zeroing: {enabled: true, max_curvature_1_per_m: 0.0001, min_speed_m_s: 2.0, window_s: 60.0, min_time_s: 3.0,

@@ -116,6 +116,7 @@
       use_nadal_for_flange_climb: true  # instantaneous Y/Q against Nadal(flange angle, mu)
       flange_climb_duration_s: 0.05   # Y/Q over its limit longer than this -> ERROR
       flange_climb_friction: 0.5      # mu of Nadal's limit: dry rail (conservative), not the nominal 0.32
+      climb_split_friction: 0.5       # tread mu of the Nadal check's split bound (docs/distribution.md)
       prudhomme_alpha: 1.0            # 0.85 for freight
       unloading_limit: 0.6            # (Q0 - Q) / Q0, EN 14363 twist test
       warn_fraction: 0.8              # WARN at this fraction of a limit

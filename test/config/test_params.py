@@ -181,3 +181,13 @@ def test_flange_climb_friction_is_its_own_checked_parameter(tmp_path: Path) -> N
     _params(doc)["safety"]["flange_climb_friction"] = 1.2
     with pytest.raises(ConfigError, match=r"safety\.flange_climb_friction = 1\.2 must be <= 1\.0"):
         load_params(_write(tmp_path, doc))
+
+
+def test_climb_split_friction_is_its_own_checked_parameter(tmp_path: Path) -> None:
+    doc = _doc()
+    assert load_params(VEHICLE).estimator.safety.climb_split_friction == 0.5
+    _params(doc)["safety"]["climb_split_friction"] = 0.0  # off: the estimate's own Yf/Q
+    assert load_params(_write(tmp_path, doc)).estimator.safety.climb_split_friction == 0.0
+    _params(doc)["safety"]["climb_split_friction"] = -0.1
+    with pytest.raises(ConfigError, match=r"safety\.climb_split_friction = -0\.1 must be >= 0"):
+        load_params(_write(tmp_path, doc))

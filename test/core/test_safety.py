@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -18,13 +19,16 @@ from wr_force_monitor.core.safety import (
     SafetyInputs,
     SafetyParams,
     SafetyStream,
+    WheelsetLimits,
     assess,
+    climb_quotients,
     derailment_quotients,
     duration_true_s,
     hysteresis_state,
     nadal_limit,
     prudhomme_limit_n,
     sliding_mean_distance,
+    split_scale,
     wheelset_limits,
     yq_limit,
 )
@@ -223,3 +227,131 @@ def test_one_home_of_the_onboard_flange_climb_rule() -> None:
             assert limits_for(p.vehicle, ws.id, sp).nadal == flange_climb_limit(p.vehicle, sp)
     for module in (alarms, plots):  # no second reading of safety.flange_climb_friction
         assert "flange_climb_friction" not in inspect.getsource(module)
+
+
+# -- the Nadal check's split bound (docs/distribution.md, "The Nadal check's bound") -------
+
+
+def _split_limits(mu_t: float = 0.5) -> WheelsetLimits:
+    lim = wheelset_limits(25000.0, 25000.0, math.radians(70), 0.5, SafetyParams())
+    return replace(lim, nominal_friction=0.32, split_friction=mu_t)
+
+
+def _quotients(
+    kappa: float, Y_L: float, Y_R: float, Q_L: float, Q_R: float, lim: WheelsetLimits
+) -> tuple[float, float]:
+    a = np.array
+    cl, cr = climb_quotients(
+        a([kappa]), a([Y_L + Y_R]), a([Y_L]), a([Y_R]), a([Q_L]), a([Q_R]), lim
+    )
+    return float(cl[0]), float(cr[0])
+
+
+def test_split_bound_by_hand() -> None:
+    """Left-hand curve (kappa > 0: right wheel outer). mu_t / mu_0 - 1 = 0.5 / 0.32 - 1
+    = 0.5625. Inner wheel inwards Yf_L = Y_L = 6 kN on Q_L = 20 kN (mu_0 Q_L = 6.4 kN),
+    outer Yf_R = -Y_R = 15 kN on 30 kN, H_out = 9 kN: the inner force is the smallest of
+    the three, 15 + 0.5625 * 6 = 18.375 kN, 18.375 / 30 = 0.6125 (plain 0.5)."""
+    lim = _split_limits()
+    assert split_scale(lim) == pytest.approx(0.5625)
+    cl, cr = _quotients(1 / 50, 6000.0, -15000.0, 20000.0, 30000.0, lim)
+    assert cr == pytest.approx(0.6125)
+    assert cl == pytest.approx(0.3)  # the inner wheel keeps its own quotient
+    # the friction-limited part caps it: Yf_L 8 kN > mu_0 Q_L = 6.4 kN (H_out 7 kN):
+    # 15 + 0.5625 * 6.4 = 18.6 kN -> 0.62
+    assert _quotients(1 / 50, 8000.0, -15000.0, 20000.0, 30000.0, lim)[1] == pytest.approx(0.62)
+    # H_out caps it: Yf_R 7 kN, Yf_L 6 kN, H_out 1 kN: 7 + 0.5625 * 1 = 7.5625 kN -> 0.252083
+    assert _quotients(1 / 50, 6000.0, -7000.0, 20000.0, 30000.0, lim)[1] == pytest.approx(
+        7.5625 / 30.0
+    )
+    # mirrored: right-hand curve, left wheel outer
+    cl, cr = _quotients(-1 / 50, 15000.0, -6000.0, 30000.0, 20000.0, lim)
+    assert (cl, cr) == (pytest.approx(0.6125), pytest.approx(0.3))
+    # tangent track, an outward inner force, or mu_t <= mu_0: the plain quotients
+    assert _quotients(0.0, 6000.0, -15000.0, 20000.0, 30000.0, lim) == (0.3, 0.5)
+    assert _quotients(1 / 50, -2000.0, -15000.0, 20000.0, 30000.0, lim)[1] == 0.5
+    off = _split_limits(0.32)
+    assert split_scale(off) == 0.0
+    assert _quotients(1 / 50, 6000.0, -15000.0, 20000.0, 30000.0, off)[1] == 0.5
+
+
+def test_split_bound_catches_the_tight_curve_climb_of_a_validation_run() -> None:
+    """The estimate of ws1 (leading, outer = right) in V_derail_climb_R52 (R 52 m, mu 0.5)
+    at its truth ERROR, with the demo's split calibrated at mu 0.32: H -8.5 kN, Q_L 27.3,
+    Q_R 21.6, Y_L +9.4, Y_R -17.9 kN. Plain Yf/Q 17.9 / 21.6 = 0.829 < Nadal(0.5) 0.947:
+    missed. Bound: min(9.4, 0.32 * 27.3 = 8.736, 8.5) = 8.5 kN, 17.9 + 0.5625 * 8.5 =
+    22.68 kN, 22.68 / 21.6 = 1.050 > 0.947: raised. Fails if the bound regresses."""
+    lim = _split_limits()
+    _, plain = _quotients(0.0, 9400.0, -17900.0, 27300.0, 21600.0, lim)
+    _, bound = _quotients(1 / 52, 9400.0, -17900.0, 27300.0, 21600.0, lim)
+    assert plain == pytest.approx(0.8287, abs=1e-4) and plain < lim.nadal
+    assert bound == pytest.approx(22.68125 / 21.6) and bound > lim.nadal
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.sampled_from([1 / 50, -1 / 50, 1 / 300, 0.0]),
+    st.floats(-3e4, 3e4),
+    st.floats(-3e4, 3e4),
+    st.floats(100.0, 6e4),
+    st.floats(100.0, 6e4),
+    st.floats(0.0, 1.0),
+)
+def test_split_bound_properties(
+    kappa: float, Y_L: float, Y_R: float, Q_L: float, Q_R: float, mu_t: float
+) -> None:
+    """The bound never lowers a quotient, raises only the outer wheel's of a curve, and by
+    at most (mu_t - mu_0) Q_in / Q_out (the inner force moved within friction, the sum
+    Y_out + Y_in = H of the pair kept)."""
+    lim = _split_limits(mu_t)
+    plain_l, plain_r = derailment_quotients(
+        np.array([Y_L]), np.array([Y_R]), np.array([Q_L]), np.array([Q_R])
+    )
+    cl, cr = _quotients(kappa, Y_L, Y_R, Q_L, Q_R, lim)
+    room = max(mu_t - 0.32, 0.0)
+    out, inner = ("r", "l") if kappa > 0 else ("l", "r")
+    got = {"l": cl, "r": cr}
+    plain = {"l": float(plain_l[0]), "r": float(plain_r[0])}
+    q = {"l": Q_L, "r": Q_R}
+    if kappa == 0.0:
+        assert got == plain
+        return
+    assert got[inner] == plain[inner]
+    assert got[out] >= plain[out] - 1e-12
+    assert got[out] - plain[out] <= room * q[inner] / q[out] * (1 + 1e-9) + 1e-12
+
+
+def test_split_bound_stream_equals_batch() -> None:
+    """SafetyStream judges the same bound (the property test of test_streaming covers it
+    at random; here one climb in each hand)."""
+    lim = _split_limits()
+    p = SafetyParams()
+    n = 40
+    t = np.arange(n) * 0.01
+    Y_in = np.full(n, 6000.0)
+    Yf_out = np.where((np.arange(n) >= 10) & (np.arange(n) < 30), 22000.0, 15000.0)
+    for kappa in (1 / 50, -1 / 50):
+        if kappa > 0:
+            Y_L, Y_R, Q_L, Q_R = Y_in, -Yf_out, np.full(n, 20000.0), np.full(n, 30000.0)
+        else:
+            Y_L, Y_R, Q_L, Q_R = Yf_out, -Y_in, np.full(n, 30000.0), np.full(n, 20000.0)
+        inp = SafetyInputs(
+            t, t * 5.0, np.full(n, 5.0), np.full(n, kappa), Y_L + Y_R, Y_L, Y_R, Q_L, Q_R,
+            np.ones(n, dtype=bool),
+        )  # fmt: skip
+        res = assess(inp, lim, p)
+        ss = SafetyStream(lim, p)
+        stream = [
+            ss.push(
+                float(t[i]), float(t[i] * 5.0), 5.0, kappa, float(Y_L[i] + Y_R[i]),
+                float(Y_L[i]), float(Y_R[i]), float(Q_L[i]), float(Q_R[i]), True,
+            )
+            for i in range(n)
+        ]  # fmt: skip
+        np.testing.assert_array_equal(np.array([s.ratios for s in stream]), res.ratios)
+        np.testing.assert_array_equal(np.array([s.levels for s in stream]), res.levels)
+        col = CRITERIA.index("flange_climb_right" if kappa > 0 else "flange_climb_left")
+        # the bound lifts the outer wheel's plain 22 / 30 = 0.733 to (22 + 0.5625 * 6) / 30
+        assert res.ratios[15, col] == pytest.approx(
+            (22000.0 + 0.5625 * 6000.0) / 30000.0 / lim.nadal
+        )

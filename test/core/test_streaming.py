@@ -28,6 +28,7 @@ from wr_force_monitor.core.safety import (
     SafetyResult,
     SafetySample,
     SafetyStream,
+    WheelsetLimits,
     assess,
     wheelset_limits,
 )
@@ -39,6 +40,8 @@ from .test_validity import FIELDS, _run
 
 LIMITS_PARAMS = SafetyParams()
 LIMITS = wheelset_limits(30000.0, 28000.0, math.radians(70.0), 0.32, LIMITS_PARAMS)
+#: with the Nadal check's split bound on (mu_0 0.32, mu_t 0.5: core.safety.climb_quotients)
+LIMITS_SPLIT = replace(LIMITS, nominal_friction=0.32, split_friction=0.5)
 
 # Loads either lifted (<= 0) or well away from 0, so no Y/Q overflows to inf (where the
 # batch clips an infinite ratio to 100 but the stream ranks it as undefined).
@@ -63,9 +66,14 @@ _row = st.tuples(
     st.sampled_from([0.5, 2.0]),
     st.booleans(),
     st.sampled_from([0.0, 0.03]),
+    st.sampled_from([LIMITS, LIMITS_SPLIT]),
 )
 def test_safety_stream_equals_assess_bitwise(
-    rows: list[tuple[float, ...]], window_m: float, use_nadal: bool, climb_s: float
+    rows: list[tuple[float, ...]],
+    window_m: float,
+    use_nadal: bool,
+    climb_s: float,
+    limits: WheelsetLimits,
 ) -> None:
     p = replace(
         LIMITS_PARAMS,
@@ -77,8 +85,8 @@ def test_safety_stream_equals_assess_bitwise(
     t, s = np.cumsum(cols[0]), np.cumsum(cols[1])
     valid = np.array(cols[9], dtype=bool)
     v, kappa, H, Y_L, Y_R, Q_L, Q_R = (np.array(c, dtype=np.float64) for c in cols[2:9])
-    batch = assess(SafetyInputs(t, s, v, kappa, H, Y_L, Y_R, Q_L, Q_R, valid), LIMITS, p)
-    ss = SafetyStream(LIMITS, p)
+    batch = assess(SafetyInputs(t, s, v, kappa, H, Y_L, Y_R, Q_L, Q_R, valid), limits, p)
+    ss = SafetyStream(limits, p)
     stream = [
         ss.push(*(float(x[i]) for x in (t, s, v, kappa, H, Y_L, Y_R, Q_L, Q_R)), bool(valid[i]))
         for i in range(len(rows))

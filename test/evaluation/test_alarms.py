@@ -257,3 +257,31 @@ def test_the_alarm_timeline_is_drawn_only_when_something_was_raised(
     )
     png = plot_alarm_timeline(run, tmp_path / "c.png")
     assert png is not None and png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_truth_labels_take_no_split_bound(params: MonitorParams) -> None:
+    """The truth's Y is each wheel's own: truth_safety judges the plain Yf/Q, while the
+    onboard check raises the outer wheel's by the split bound (core.safety.climb_quotients)
+    for the same forces in a curve."""
+    t = _times(3.0)
+    f = _forces(params, t.size)
+    q_in = f["Q_L"]  # left-hand curve: right wheel outer
+    f["Y_L"] = 0.3 * q_in  # inner wheel inwards, within mu_0 = 0.32
+    f["Y_R"] = -0.85 * f["Q_R"]  # outer: 0.85 < Nadal(0.5) 0.947, with the bound above it
+    truth = replace(_truth(f, t), curvature=np.full(t.size, 1 / 50))
+    sp = params.estimator.safety
+    assert sp.climb_split_friction == 0.5 and params.vehicle.friction_coefficient == 0.32
+    labels = truth_safety(truth, t, params, WID, 0.5)
+    col = int(Criterion.FLANGE_CLIMB_RIGHT)
+    np.testing.assert_allclose(labels.ratios[:, col], 0.85 / nadal_limit(math.radians(70), 0.5))
+    assert labels.levels[:, col].max() < WARN
+    v = np.full(t.size, V)
+    onboard = assess(
+        SafetyInputs(
+            t, distance_travelled(t, v), v, truth.curvature, f["Y_L"] + f["Y_R"], f["Y_L"],
+            f["Y_R"], f["Q_L"], f["Q_R"], np.ones(t.size, dtype=bool),
+        ),
+        limits_for(params.vehicle, WID, sp),
+        sp,
+    )  # fmt: skip
+    assert onboard.levels[:, col].max() == ERROR

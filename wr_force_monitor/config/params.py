@@ -367,6 +367,9 @@ def read_safety(sec: Section) -> SafetyParams:
         flange_climb_friction=sec.number(
             "flange_climb_friction", d.flange_climb_friction, gt=0.0, le=1.0
         ),
+        climb_split_friction=sec.number(
+            "climb_split_friction", d.climb_split_friction, ge=0.0, le=1.0
+        ),
         prudhomme_alpha=sec.number("prudhomme_alpha", d.prudhomme_alpha, gt=0.0, le=2.0),
         unloading_limit=sec.number("unloading_limit", d.unloading_limit, gt=0.0, le=1.0),
         warn_fraction=sec.number("warn_fraction", d.warn_fraction, gt=0.0, le=1.0),

@@ -724,7 +724,9 @@ def flange_climb_limit(vehicle: VehicleParams, safety: SafetyParams) -> float:
 
 def limits_for(vehicle: VehicleParams, wheelset_id: str, safety: SafetyParams) -> WheelsetLimits:
     """The safety limits of one wheelset: its static loads, Prud'homme's limit of its axle
-    load and Nadal's limit of :func:`flange_climb_limit`."""
+    load, Nadal's limit of :func:`flange_climb_limit` and the frictions of the Nadal
+    check's split bound (``core.safety.climb_quotients``): the vehicle's nominal friction,
+    at which the split is calibrated, and ``safety.climb_split_friction``."""
     ws = vehicle.wheelset(wheelset_id)
     q0_l, q0_r = ws.static_wheel_load_left_n, ws.static_wheel_load_right_n
     return WheelsetLimits(
@@ -732,6 +734,8 @@ def limits_for(vehicle: VehicleParams, wheelset_id: str, safety: SafetyParams) -
         Q0_R=q0_r,
         nadal=flange_climb_limit(vehicle, safety),
         prudhomme_n=prudhomme_limit_n(q0_l + q0_r, safety.prudhomme_alpha),
+        nominal_friction=vehicle.friction_coefficient,
+        split_friction=safety.climb_split_friction,
     )
 
 

@@ -79,6 +79,13 @@ CRITERIA: tuple[str, ...] = tuple(c.label for c in Criterion)
 #: rail at 0.5).
 FLANGE_CLIMB_FRICTION = 0.5
 
+#: Default tread friction of the split bound of the Nadal check (SafetyParams.
+#: climb_split_friction): the largest creep force the other wheel of the wheelset can
+#: carry is that friction times its load. Dry, clean rail: 0.5, the top of the campaign's
+#: range, as FLANGE_CLIMB_FRICTION; a separate value because a flange lubricator lowers
+#: the flange's friction, not the tread's (docs/distribution.md, "The Nadal check's bound").
+CLIMB_SPLIT_FRICTION = 0.5
+
 
 @dataclass(frozen=True)
 class SafetyParams:
@@ -91,6 +98,11 @@ class SafetyParams:
     #: Friction of Nadal's flange-climb limit: a conservative (high) value, not the
     #: vehicle's nominal friction (see FLANGE_CLIMB_FRICTION).
     flange_climb_friction: float = FLANGE_CLIMB_FRICTION
+    #: Tread friction mu_t of the split bound of the Nadal check: the outer wheel's Yf/Q
+    #: in a curve is judged with the inner wheel's inward creep force scaled from the
+    #: calibration's friction to mu_t (:func:`climb_quotients`). At or below the
+    #: vehicle's nominal friction (e.g. 0): the estimate's own Yf/Q.
+    climb_split_friction: float = CLIMB_SPLIT_FRICTION
     prudhomme_alpha: float = 1.0
     unloading_limit: float = 0.6
     warn_fraction: float = 0.8
@@ -143,6 +155,70 @@ def derailment_quotients(
         yq_l = np.where(Q_L > 0.0, Y_L / Q_L, np.nan)
         yq_r = np.where(Q_R > 0.0, -Y_R / Q_R, np.nan)
     return yq_l, yq_r
+
+
+def climb_quotients(
+    curvature: FloatArray,
+    H: FloatArray,
+    Y_L: FloatArray,
+    Y_R: FloatArray,
+    Q_L: FloatArray,
+    Q_R: FloatArray,
+    limits: WheelsetLimits,
+) -> tuple[FloatArray, FloatArray]:
+    """Yf/Q per wheel as the Nadal check judges it (docs/distribution.md, "The Nadal
+    check's bound"). In a curve the outer wheel's (right where ``curvature > 0``, left
+    where < 0) is raised by the part of the inner wheel's inward creep force that a
+    friction of ``limits.split_friction`` instead of the calibration's
+    ``limits.nominal_friction`` would add::
+
+        Yf_out' = Yf_out + (mu_t / mu_0 - 1) min(Yf_in+, mu_0 Q_in+, H_out+)     (x+ = max(x, 0))
+
+    (``Yf_in > 0``: the inner wheel's force points inwards, :func:`derailment_quotients`
+    counts ``Yf``; ``H_out``: H counted outwards); the estimate's ``Y_out + Y_in = H``
+    holds for the pair. ``mu_0 Q_in`` keeps the friction-limited part of the inner
+    force; ``H_out`` fades the bound out where the wheelset does not push the track
+    outwards (a trailing wheelset whose inner flange is in contact: its inner force is a
+    flange force, which friction does not raise). The inner
+    wheel and tangent track keep the plain quotient, as does every wheel when
+    ``mu_t <= mu_0``. NaN where ``Q <= 0``.
+    """
+    yq_l, yq_r = derailment_quotients(Y_L, Y_R, Q_L, Q_R)
+    mu0, scale = limits.nominal_friction, split_scale(limits)
+    if scale == 0.0:
+        return yq_l, yq_r
+    k = np.asarray(curvature, dtype=np.float64)
+    # outwards: right outer (k > 0) -> -y, H_out = -H; left outer -> +y, H_out = +H
+    add_r = scale * np.minimum(
+        np.minimum(np.maximum(Y_L, 0.0), mu0 * np.maximum(Q_L, 0.0)), np.maximum(-H, 0.0)
+    )
+    add_l = scale * np.minimum(
+        np.minimum(np.maximum(-Y_R, 0.0), mu0 * np.maximum(Q_R, 0.0)), np.maximum(H, 0.0)
+    )
+    with np.errstate(divide="ignore", invalid="ignore"):
+        b_r = np.where(Q_R > 0.0, (-Y_R + add_r) / Q_R, np.nan)
+        b_l = np.where(Q_L > 0.0, (Y_L + add_l) / Q_L, np.nan)
+    return np.where(k < 0.0, b_l, yq_l), np.where(k > 0.0, b_r, yq_r)
+
+
+def split_scale(limits: WheelsetLimits) -> float:
+    """``mu_t / mu_0 - 1`` of :func:`climb_quotients`, 0 when the bound is off."""
+    mu0, mut = limits.nominal_friction, limits.split_friction
+    return mut / mu0 - 1.0 if mu0 > 0.0 and mut > mu0 else 0.0
+
+
+def climb_quotient_scalar(
+    Yf: float, Q: float, Yf_inner: float, Q_inner: float, H_out: float, mu0: float, scale: float
+) -> float:
+    """The outer wheel of :func:`climb_quotients` on floats (same operations)."""
+    if not Q > 0.0:
+        return math.nan
+    q_in = Q_inner if Q_inner > 0.0 else 0.0
+    y_in = Yf_inner if Yf_inner > 0.0 else 0.0
+    cap = mu0 * q_in
+    part = y_in if y_in < cap else cap
+    h = H_out if H_out > 0.0 else 0.0
+    return (Yf + scale * (part if part < h else h)) / Q
 
 
 def unloading(Q: FloatArray, Q0: float) -> FloatArray:
@@ -347,6 +423,10 @@ class WheelsetLimits:
     Q0_R: float
     nadal: float
     prudhomme_n: float
+    #: mu_0, the friction the split was calibrated at, and mu_t, the tread friction of the
+    #: Nadal check's split bound (SafetyParams.climb_split_friction); equal or 0: no bound
+    nominal_friction: float = 0.0
+    split_friction: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -390,7 +470,16 @@ def _ratios(
     un_l = np.where(valid, unloading(inp.Q_L, limits.Q0_L), np.nan)
     un_r = np.where(valid, unloading(inp.Q_R, limits.Q0_R), np.nan)
     H = np.where(valid, inp.H, np.nan)
-    return {"yq_l": yq_l, "yq_r": yq_r, "un_l": un_l, "un_r": un_r, "H": H}
+    cq_l, cq_r = climb_quotients(inp.curvature, inp.H, inp.Y_L, inp.Y_R, inp.Q_L, inp.Q_R, limits)
+    return {
+        "yq_l": yq_l,
+        "yq_r": yq_r,
+        "climb_l": np.where(valid, cq_l, np.nan),
+        "climb_r": np.where(valid, cq_r, np.nan),
+        "un_l": un_l,
+        "un_r": un_r,
+        "H": H,
+    }
 
 
 def assess(inp: SafetyInputs, limits: WheelsetLimits, params: SafetyParams) -> SafetyResult:
@@ -407,8 +496,8 @@ def assess(inp: SafetyInputs, limits: WheelsetLimits, params: SafetyParams) -> S
     lim = yq_limit(inp.curvature, params)
     moving = inp.speed_m_s >= params.min_speed_m_s
     nadal = limits.nadal
-    climb_l = np.where(moving, parts["yq_l"] > nadal, False)
-    climb_r = np.where(moving, parts["yq_r"] > nadal, False)
+    climb_l = np.where(moving, parts["climb_l"] > nadal, False)
+    climb_r = np.where(moving, parts["climb_r"] > nadal, False)
     dur_l = duration_true_s(climb_l, inp.t_s)
     dur_r = duration_true_s(climb_r, inp.t_s)
     lifted = inp.valid & ((inp.Q_L <= 0.0) | (inp.Q_R <= 0.0))
@@ -420,8 +509,8 @@ def assess(inp: SafetyInputs, limits: WheelsetLimits, params: SafetyParams) -> S
         [
             moving_only(yq_mean_l / lim),
             moving_only(yq_mean_r / lim),
-            moving_only(parts["yq_l"] / nadal),
-            moving_only(parts["yq_r"] / nadal),
+            moving_only(parts["climb_l"] / nadal),
+            moving_only(parts["climb_r"] / nadal),
             un_mean_l / params.unloading_limit,
             un_mean_r / params.unloading_limit,
             np.abs(h_mean) / limits.prudhomme_n,
@@ -547,6 +636,7 @@ class SafetyStream:
         "_err_reset",
         "_means",
         "_min_speed",
+        "_mu0",
         "_nadal",
         "_prudhomme",
         "_q0_L",
@@ -554,6 +644,7 @@ class SafetyStream:
         "_quiet",
         "_quiet_threshold",
         "_small_radius_curvature",
+        "_split_scale",
         "_unloading_limit",
         "_use_nadal",
         "_warn",
@@ -588,6 +679,7 @@ class SafetyStream:
         self.limits, self.params = limits, params
         self._q0_L, self._q0_R = limits.Q0_L, limits.Q0_R
         self._nadal, self._prudhomme = limits.nadal, limits.prudhomme_n
+        self._mu0, self._split_scale = limits.nominal_friction, split_scale(limits)
         self._yq_small = params.yq_limit_small_radius
         self._yq_large = params.yq_limit_large_radius
         self._small_radius_curvature = 1.0 / params.yq_radius_boundary_m
@@ -625,8 +717,15 @@ class SafetyStream:
             h = H
             lifted = Q_L <= 0.0 or Q_R <= 0.0
             lift_ratio = 1.0 if lifted else 0.0
+            cq_l, cq_r = yq_l, yq_r
+            scale = self._split_scale
+            if scale != 0.0:  # climb_quotients: the outer wheel of a curve
+                if curvature > 0.0:
+                    cq_r = climb_quotient_scalar(-Y_R, Q_R, Y_L, Q_L, -H, self._mu0, scale)
+                elif curvature < 0.0:
+                    cq_l = climb_quotient_scalar(Y_L, Q_L, -Y_R, Q_R, H, self._mu0, scale)
         else:
-            yq_l = yq_r = un_l = un_r = h = lift_ratio = nan
+            yq_l = yq_r = un_l = un_r = h = lift_ratio = cq_l = cq_r = nan
             lifted = False
         m_yq_l, m_yq_r, m_un_l, m_un_r, m_h = self._means.push(
             distance_m, yq_l, yq_r, un_l, un_r, h
@@ -635,7 +734,7 @@ class SafetyStream:
         moving = speed_m_s >= self._min_speed
         nadal = self._nadal
         r0, r1 = m_yq_l / yq_lim, m_yq_r / yq_lim
-        r2, r3 = yq_l / nadal, yq_r / nadal
+        r2, r3 = cq_l / nadal, cq_r / nadal
         if not moving:  # no Y/Q alarm at standstill; NaN stays NaN (holds the level)
             r0 = 0.0 if isfinite(r0) else r0
             r1 = 0.0 if isfinite(r1) else r1
@@ -652,14 +751,14 @@ class SafetyStream:
             lift_ratio,
         )
         # time above Nadal (duration_true_s); NaN compares False
-        if moving and yq_l > nadal:
+        if moving and cq_l > nadal:
             if self._climb_start_L is None:
                 self._climb_start_L = t_s
             climb_l = t_s - self._climb_start_L
         else:
             self._climb_start_L = None
             climb_l = 0.0
-        if moving and yq_r > nadal:
+        if moving and cq_r > nadal:
             if self._climb_start_R is None:
                 self._climb_start_R = t_s
             climb_r = t_s - self._climb_start_R

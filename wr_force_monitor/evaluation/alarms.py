@@ -157,7 +157,8 @@ def truth_safety(
     vehicle = params.vehicle
     lim = limits_for(vehicle, wheelset_id, params.estimator.safety)
     nadal = nadal_limit(math.radians(vehicle.flange_angle_deg), friction)
-    lim = replace(lim, nadal=nadal)
+    # the truth's Y is each wheel's own: no bound on a split it does not estimate
+    lim = replace(lim, nadal=nadal, split_friction=0.0)
 
     def filled(x: FloatArray) -> FloatArray:
         return np.where(good, x, np.nan)

@@ -115,3 +115,13 @@ runs:
     class: derailment
     from: derail_R60_twist_entry
     changes: {speed_kmh: 14, track: {radius_m: 65}, sensors: {seed: 117}}
+  # flange climb in the truth (the only validation positives of the Nadal criterion; the
+  # two runs above stay below it): variants of the one-bogie twist scenarios
+  - name: V_derail_climb_R52
+    class: derailment
+    from: derail_climb_R50
+    changes: {speed_kmh: 14, track: {radius_m: 52}, sensors: {noise: true, seed: 118}}
+  - name: V_derail_nadal_R48
+    class: derailment
+    from: derail_nadal_R50
+    changes: {speed_kmh: 16, track: {radius_m: 48}, sensors: {noise: true, seed: 119}}

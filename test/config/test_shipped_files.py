@@ -32,7 +32,7 @@ def test_the_default_is_calibrated_for_its_own_vehicle() -> None:
     calibration = {sc.name for sc, role, _ in runs if role == "calibration"}
     # the demo's calibration runs and no other (no validation or test run among them)
     assert set(p.provenance.calibrated_on) == calibration
-    assert len(p.provenance.calibrated_on) == len(calibration) == 59
+    assert len(p.provenance.calibrated_on) == len(calibration) == 62
     assert p.coefficient_warning() is None
 
 

@@ -128,3 +128,30 @@ def test_a_name_used_in_two_roles_is_refused(tmp_path: Path) -> None:
     (tmp_path / "test.yaml").unlink()
     with pytest.raises(ConfigError, match=r"missing test\.yaml"):
         read_campaign(tmp_path, SCENARIOS)
+
+
+def test_the_calibration_reaches_the_tightest_curves_and_validation_has_a_climb() -> None:
+    """The creep split's regression in 1/R may not extrapolate into the line's tight curves
+    (docs/distribution.md, "Calibration down to R 50 m"): the calibration's smallest radius
+    is within 5 % of the smallest radius of any validation or test run. And the validation
+    runs hold flange-climb scenarios (the twist variants), so the alarm logic can be chosen
+    on them, not on the test runs."""
+    files = read_campaign(CAMPAIGN, SCENARIOS)
+
+    def radii(role: str) -> list[float]:
+        out = [float(r.data["track"].get("radius_m", 0.0)) for r in files[role].runs]
+        for g in files[role].grids:
+            out += [
+                float(x) for x in yaml.safe_load(g.read_text())["grid"]["radii_m"] if x != "tangent"
+            ]
+        return [r for r in out if r > 0]
+
+    tightest = min(min(radii("validation")), min(radii("test")))
+    assert min(radii("calibration")) <= 1.05 * tightest
+    twists = [
+        r.name
+        for r in files["validation"].runs
+        if any(f.get("type") == "twist" for f in r.data.get("track_features", []))
+        and r.data.get("friction", 0.0) >= 0.45
+    ]
+    assert len(twists) >= 2, twists

@@ -39,7 +39,9 @@ WHEELSETS = ("ws1", "ws2")
 TRUE_LATERAL = LinearModel(("V2", "V2_over_R", "d"), (0.8, 30.0, -15.0))
 TRUE_VERTICAL_OUTER = LinearModel(("V", "V_over_R", "d"), (20.0, 150.0, 8.0))
 TRUE_VERTICAL_INNER = LinearModel(("V", "V_over_R", "d"), (-15.0, -100.0, -6.0))
-TRUE_CREEP = LinearModel(("1", "inv_R", "R", "d", "V_d"), (-0.05, -8.0, 1e-5, 0.001, 1e-5))
+TRUE_CREEP = LinearModel(
+    ("1", "inv_R", "inv_R2", "R", "d", "V_d"), (-0.05, -8.0, 200.0, 1e-5, 0.001, 1e-5)
+)
 
 
 @dataclass(frozen=True)

@@ -42,6 +42,7 @@ BASIS_TERMS: Mapping[str, BasisFunction] = {
     "V2": lambda v, r, d: v * v,
     "R": lambda v, r, d: r,
     "inv_R": lambda v, r, d: 1.0 / r,
+    "inv_R2": lambda v, r, d: 1.0 / (r * r),
     "V_over_R": lambda v, r, d: v / r,
     "V2_over_R": lambda v, r, d: (v * v) / r,
     "d": lambda v, r, d: d,

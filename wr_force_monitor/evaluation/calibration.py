@@ -65,15 +65,27 @@ from wr_force_monitor.evaluation.runs import RunData
 
 FloatArray = npt.NDArray[np.float64]
 
-#: Inner-wheel Y/Q of the creep model: a constant, angle of attack ~ 1/R, the capped radius R
-#: (the transitions), cant deficiency d and V d (docs/distribution.md).
-CREEP_DEFAULT_BASIS: tuple[str, ...] = ("1", "inv_R", "R", "d", "V_d")
+#: Inner-wheel Y/Q of the creep model: a constant, angle of attack ~ 1/R, its square 1/R^2
+#: (the trailing wheelsets' inner flange contact that sets in below R ~ 90 m), the capped
+#: radius R (the transitions), cant deficiency d and V d (docs/distribution.md).
+CREEP_DEFAULT_BASIS: tuple[str, ...] = ("1", "inv_R", "inv_R2", "R", "d", "V_d")
 
 #: Correction bases of the "rich" variant the demo compares with the base file's (paper)
 #: bases: the paper's terms plus a constant, 1/R, R and V d for the vertical loads (load
-#: shifts from contact-point movement that grow with curvature at any speed) and 1/R for H.
-EXTENDED_LATERAL_BASIS: tuple[str, ...] = ("V2", "V2_over_R", "d", "inv_R")
-EXTENDED_VERTICAL_BASIS: tuple[str, ...] = ("1", "V", "V_over_R", "d", "inv_R", "R", "V_d")
+#: shifts from contact-point movement that grow with curvature at any speed) and 1/R for H;
+#: and 1/R^2 in both, for the calibration's R 50 m runs (docs/distribution.md, "Calibration
+#: down to R 50 m": flange contact makes the load shifts grow faster than 1/R there).
+EXTENDED_LATERAL_BASIS: tuple[str, ...] = ("V2", "V2_over_R", "d", "inv_R", "inv_R2")
+EXTENDED_VERTICAL_BASIS: tuple[str, ...] = (
+    "1",
+    "V",
+    "V_over_R",
+    "d",
+    "inv_R",
+    "inv_R2",
+    "R",
+    "V_d",
+)
 
 #: Spread (5 %..95 %) of the curved samples' speeds below which speed terms are not fitted.
 MIN_SPEED_SPREAD_KMH = 1.0

@@ -37,7 +37,8 @@ from wr_force_monitor.core.distribution import (
 from wr_force_monitor.core.estimator import ConditioningParams, EstimatorParams
 from wr_force_monitor.core.offsets import ZeroingParams
 from wr_force_monitor.core.safety import STANDARD_LIMITS, SafetyParams
-from wr_force_monitor.core.surrogate import BASIS_TERMS, LinearModel
+from wr_force_monitor.core.sample_period import declared_period_ns, rate_hz
+from wr_force_monitor.core.surrogate import KNOWN_BASIS, LinearModel, check_basis
 from wr_force_monitor.core.track_estimation import OnboardTrackParams
 from wr_force_monitor.core.uncertainty import (
     CONDITION_CLASSES,
@@ -170,6 +171,23 @@ def wheelset_topics(
     )
 
 
+def at_sample_period(params: MonitorParams, period_ns: int) -> MonitorParams:
+    """``params`` with its filters designed for ``period_ns`` (core/sample_period.py).
+
+    ``inputs.nominal_rate_hz`` and the estimator's conditioning carry the rate of
+    the samples the filters will see; the same object when it is the declared one.
+    """
+    if period_ns == declared_period_ns(params.inputs.nominal_rate_hz):
+        return params
+    rate = rate_hz(period_ns)
+    est = params.estimator
+    return replace(
+        params,
+        inputs=replace(params.inputs, nominal_rate_hz=rate),
+        estimator=replace(est, conditioning=replace(est.conditioning, nominal_rate_hz=rate)),
+    )
+
+
 def onboard_track_params(params: MonitorParams) -> OnboardTrackParams:
     """The onboard track-estimate tuning of a parameter file."""
     tp = params.track
@@ -187,11 +205,11 @@ def onboard_track_params(params: MonitorParams) -> OnboardTrackParams:
 
 def _linear_model(sec: Section, what: str) -> LinearModel:
     basis = sec.strings("basis")
-    unknown = [b for b in basis if b not in BASIS_TERMS]
+    unknown = check_basis(basis)
     for name in unknown:
         sec.problems.add(
             f"{sec.path}.basis",
-            f"has unknown basis term {name!r}; known: {', '.join(BASIS_TERMS)}",
+            f"has unknown basis term {name!r}; known: {KNOWN_BASIS}",
         )
     coeffs = sec.numbers("coefficients", length=len(basis))
     sec.finish()

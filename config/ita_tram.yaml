@@ -4,8 +4,9 @@
 # Base parameters: ita_tram_paper.yaml
 # Calibrated on: grid_R89_V10_h0, grid_R89_V10_h52, grid_R89_V15_h0, grid_R89_V15_h52, grid_R89_V15_h100, grid_R89_V20_h0, grid_R89_V20_h52, grid_R89_V20_h100, grid_R89_V25_h0, grid_R89_V25_h52, grid_R89_V25_h100, grid_R89_V30_h0, grid_R89_V30_h52, grid_R89_V30_h100, grid_R150_V10_h0, grid_R150_V10_h52, grid_R150_V15_h0, grid_R150_V15_h52, grid_R150_V20_h0, grid_R150_V20_h52, grid_R150_V20_h100, grid_R150_V25_h0, grid_R150_V25_h52, grid_R150_V25_h100, grid_R150_V30_h0, grid_R150_V30_h52, grid_R150_V30_h100, grid_R240_V10_h0, grid_R240_V10_h52, grid_R240_V15_h0, grid_R240_V15_h52, grid_R240_V20_h0, grid_R240_V20_h52, grid_R240_V25_h0, grid_R240_V25_h52, grid_R240_V25_h100, grid_R240_V30_h0, grid_R240_V30_h52, grid_R240_V30_h100, grid_R300_V10_h0, grid_R300_V10_h52, grid_R300_V15_h0, grid_R300_V15_h52, grid_R300_V20_h0, grid_R300_V20_h52, grid_R300_V25_h0, grid_R300_V25_h52, grid_R300_V30_h0, grid_R300_V30_h52, grid_R300_V30_h100, grid_T_V10, grid_T_V15, grid_T_V20, grid_T_V25, grid_T_V30, C_R50_V10_h0, C_R50_V15_h0, C_R50_V20_h0, C_mu020_R89_V15_h0, C_mu020_R300_V25_h52, C_mu045_R89_V15_h0, C_mu045_R300_V25_h52
 # Chosen on validation runs (V_smooth_R150_V20_h30_L, V_smooth_R200_V22_h40_R, V_offgrid_R55_V14_h0_L, V_offgrid_R600_V30_h20_L, V_offgrid_R180_V34_h60_R, V_cant_excess_R260_V12_h120_L, V_cant_def_R100_V33_h0_R, V_mu015_R150_V20_h30_L, V_mu050_R120_V18_h0_R, V_rate10_R150_V20_h30_L, V_rate25_R240_V25_h52_R, V_good_bias_R120_V20_h0_L, V_vgood_bias_R260_V22_h45_R, V_good_bias_rate10_R150_V20_h30_L, V_qn1_R200_V20_h40_L, V_derail_R55_dry, V_twist_entry_R65, V_derail_climb_R52, V_derail_nadal_R48): creep, per-wheelset, rich bases
-# Uncertainty (model part): evaluation.calibration.with_uncertainty on the
-# calibration runs, for the chosen candidate's coefficients.
+# Uncertainty (model part): evaluation.calibration.fit_uncertainty for the chosen
+# candidate's coefficients: cross-validated on the calibration runs, validation
+# component on V_smooth_R150_V20_h30_L, V_smooth_R200_V22_h40_R, V_offgrid_R55_V14_h0_L, V_offgrid_R600_V30_h20_L, V_offgrid_R180_V34_h60_R, V_cant_excess_R260_V12_h120_L, V_cant_def_R100_V33_h0_R, V_mu015_R150_V20_h30_L, V_mu050_R120_V18_h0_R, V_rate10_R150_V20_h30_L, V_rate25_R240_V25_h52_R, V_good_bias_R120_V20_h0_L, V_vgood_bias_R260_V22_h45_R, V_good_bias_rate10_R150_V20_h30_L.
 /**:
   ros__parameters:
     alarm_period_s: 1.0
@@ -293,34 +294,41 @@
       max_deflection_offset_m: 0.0005, max_acceleration_offset_m_s2: 0.3}
     uncertainty:
       accelerometer_noise_m_s2: 0.02
-      tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-      curve: {H: 22.03962462401725, Q_out: 119.45277216935143, Q_in: 119.65781730397426, Y_out: 604.3278103652648,
-        Y_in: 605.0792777909987}
+      tangent: {H: 117.98023266503839, Q_out: 57.82925274992131, Q_in: 66.76490193700997, Y_out: 131.726829446266,
+        Y_in: 126.46905157176613}
+      curve: {H: 141.73473285339833, Q_out: 243.37852533308262, Q_in: 167.94077530382333, Y_out: 1328.6720607364698,
+        Y_in: 1357.9284601989502}
       per_wheelset:
         ws1:
-          tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-          curve: {H: 17.617929204645442, Q_out: 59.94037403513293, Q_in: 57.58446817421631, Y_out: 423.8866225918717,
-            Y_in: 418.72799196760286}
+          tangent: {H: 118.11852159538896, Q_out: 57.82368518672059, Q_in: 66.8171773021185, Y_out: 120.80211477431463,
+            Y_in: 114.99607024233471}
+          curve: {H: 140.77281884829418, Q_out: 209.4522754252632, Q_in: 109.65342884473178, Y_out: 1309.6402610317166,
+            Y_in: 1331.7860877769}
         ws2:
-          tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-          curve: {H: 18.89918158824178, Q_out: 133.61463433042886, Q_in: 142.12826117110913, Y_out: 539.8428129509542,
-            Y_in: 539.990046234615}
+          tangent: {H: 118.11573833211548, Q_out: 57.433591718023045, Q_in: 66.38045313062626, Y_out: 120.69095336665127,
+            Y_in: 116.20815912166971}
+          curve: {H: 141.20165722084556, Q_out: 249.128692927957, Q_in: 182.8911211104176, Y_out: 1242.6652668803415,
+            Y_in: 1269.0014289004089}
         ws3:
-          tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-          curve: {H: 22.267259777994585, Q_out: 65.72713302510827, Q_in: 64.0049101988268, Y_out: 598.6447166055952,
-            Y_in: 596.0748210777156}
+          tangent: {H: 118.01999989536436, Q_out: 61.12435067863542, Q_in: 69.01632859219463, Y_out: 133.69946909401642,
+            Y_in: 129.19382208869956}
+          curve: {H: 141.80622896794068, Q_out: 211.9635503258915, Q_in: 113.84090919616104, Y_out: 1597.3953565908953,
+            Y_in: 1608.6201104818806}
         ws4:
-          tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-          curve: {H: 30.40572056602681, Q_out: 172.66281391661937, Q_in: 174.00774929021932, Y_out: 808.2668391838322,
-            Y_in: 813.4617135792457}
+          tangent: {H: 119.22988836420298, Q_out: 58.021218975266635, Q_in: 66.96376534052268, Y_out: 136.88808582306388,
+            Y_in: 131.2906662865762}
+          curve: {H: 143.45767916431384, Q_out: 277.3549923406752, Q_in: 216.7868901148876, Y_out: 1413.9560912070938,
+            Y_in: 1436.905717159286}
         ws5:
-          tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-          curve: {H: 18.174444225379606, Q_out: 48.13630278927097, Q_in: 45.90826197307987, Y_out: 371.1747037703342,
-            Y_in: 371.43507411606805}
+          tangent: {H: 117.19806632467046, Q_out: 57.46970051298735, Q_in: 66.5838370049334, Y_out: 118.5550430988686,
+            Y_in: 113.39442049209492}
+          curve: {H: 140.9614182885399, Q_out: 207.23949466361898, Q_in: 105.22118856978662, Y_out: 1395.7648114346268,
+            Y_in: 1410.0603282840445}
         ws6:
-          tangent: {H: 0.0, Q_out: 0.0, Q_in: 0.0, Y_out: 0.0, Y_in: 0.0}
-          curve: {H: 22.550567609954257, Q_out: 128.66317566698822, Q_in: 130.17162275399852, Y_out: 519.9486618923357,
-            Y_in: 522.3591397722045}
+          tangent: {H: 117.36617500765803, Q_out: 57.11024387239632, Q_in: 66.13854606992489, Y_out: 119.06718164132813,
+            Y_in: 112.7923255096036}
+          curve: {H: 141.81622455079346, Q_out: 252.4403222069587, Q_in: 181.29384048661333, Y_out: 1244.6701388189194,
+            Y_in: 1271.9077613118961}
     recorder:
       enabled: false
       folder: recordings

@@ -194,9 +194,10 @@ def test_sentences_hand_worked() -> None:
 def test_safety_table_is_one_list_of_unique_names() -> None:
     from wr_force_monitor.outputs import SAFETY_TABLE
 
-    assert len(SAFETY_FIELDS) == len(set(SAFETY_FIELDS)) == len(SAFETY_TABLE) == 51
+    assert len(SAFETY_FIELDS) == len(set(SAFETY_FIELDS)) == len(SAFETY_TABLE) == 52
     assert FIELD_INDEX["yq_R_unc"] == 39 and SAFETY_FIELDS[:5] == ("Q_L", "Q_R", "Y_L", "Y_R", "H")
     assert SAFETY_FIELDS[40:44] == OFFSET_FIELDS and SAFETY_FIELDS[44] == "u_Q_L"
+    assert SAFETY_FIELDS[51] == "track_roughness_m_s2"
 
 
 @given(st.floats(-1e6, 1e6), st.floats(-1e6, 1e6))

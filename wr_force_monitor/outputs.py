@@ -151,6 +151,8 @@ SAFETY_TABLE: tuple[SafetyField, ...] = (
     SafetyField("u_H", "e.u_H", lambda b: b.e.u_H),
     SafetyField("u_yq_L", "e.u_yq_L", lambda b: b.e.u_yq_L),
     SafetyField("u_yq_R", "e.u_yq_R", lambda b: b.e.u_yq_R),
+    # the track-roughness indicator that picks the uncertainty's rough classes
+    SafetyField("track_roughness_m_s2", "e.roughness", lambda b: b.e.roughness),
 )
 #: The safety-vector fields of the offsets, in the order of core.offsets.OFFSET_CHANNELS.
 OFFSET_FIELDS: tuple[str, ...] = (

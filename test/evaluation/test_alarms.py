@@ -102,7 +102,7 @@ def _estimate(
         Y_L=f["Y_L"], Y_R=f["Y_R"], H_unc=zeros, Q_L_unc=zeros, Q_R_unc=zeros, Y_L_unc=zeros,
         Y_R_unc=zeros, outer_is_right=np.ones(n, dtype=bool), weight=zeros,
         speed_kmh=v * 3.6, radius_m=np.full(n, np.inf), deficiency_mm=zeros,
-        distance_m=distance_travelled(t, v), safety=safety, offsets=np.zeros((n, len(OFFSET_CHANNELS))),
+        distance_m=distance_travelled(t, v), safety=safety, offsets=np.zeros((n, len(OFFSET_CHANNELS))), roughness=zeros,
         u_H=zeros, u_Q_L=zeros, u_Q_R=zeros, u_Y_L=zeros, u_Y_R=zeros, u_yq_L=zeros, u_yq_R=zeros,
     )  # fmt: skip
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -17,7 +17,6 @@ from wr_force_monitor.core.estimator import WheelsetEstimate, estimate_wheelset
 from wr_force_monitor.core.uncertainty import (
     COVERAGE_FACTOR_95,
     CURVE_CLASS_MIN_WEIGHT,
-    UncertaintyParams,
 )
 from wr_force_monitor.evaluation.calibration import validation_component
 from wr_force_monitor.evaluation.coverage import Coverage, coverage_table, pooled, run_coverage
@@ -114,12 +113,16 @@ def _erroneous_run(seed: int) -> _Run:
 
 def test_coverage_of_the_validated_band_stays_nominal() -> None:
     """The validation component taken on four runs gives 95 % (+-1.5) on four others;
-    the noise-only band before it covers far less. Fails if the fit or the count drifts."""
-    p = ita_params()
+    the noise-only band before it covers far less. Fails if the fit or the count drifts.
+    (The signals' lateral noise of 0.2 m/s^2 is rough track: the rough threshold is
+    raised out of reach, so the two smooth classes are the ones fitted.)"""
+    p0 = ita_params()
+    unc = replace(p0.estimator.uncertainty, rough_threshold_m_s2=1.0e9)
+    p = with_estimator(p0, uncertainty=unc)
     validation = [_erroneous_run(s) for s in (1, 2, 3, 4)]
     component = validation_component(validation, p)  # type: ignore[arg-type]
     assert component.curve[3] > 4.0 * component.tangent[3] > 0.0
-    fitted = with_estimator(p, uncertainty=UncertaintyParams(default=component))
+    fitted = with_estimator(p, uncertainty=replace(unc, default=component))
     test_runs = [_erroneous_run(s) for s in (11, 12, 13, 14)]
     before = pooled(run_coverage(r, p) for r in test_runs)  # type: ignore[arg-type]
     after = pooled(run_coverage(r, fitted) for r in test_runs)  # type: ignore[arg-type]

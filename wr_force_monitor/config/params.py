@@ -43,6 +43,7 @@ from wr_force_monitor.core.track_estimation import OnboardTrackParams
 from wr_force_monitor.core.uncertainty import (
     CONDITION_CLASSES,
     QUANTITIES,
+    SMOOTH_OF,
     ModelUncertainty,
     UncertaintyParams,
 )
@@ -448,9 +449,11 @@ def _zeroing(sec: Section) -> ZeroingParams:
 
 
 def _model_uncertainty(sec: Section, base: ModelUncertainty) -> ModelUncertainty:
-    values = {}
+    values: dict[str, tuple[float, ...]] = {}
     for cls in CONDITION_CLASSES:
-        fallback = getattr(base, cls)
+        fallback: tuple[float, ...] = base.of(cls)
+        if cls in SMOOTH_OF and not sec.has(cls):  # a file of the smooth classes only
+            fallback = values[SMOOTH_OF[cls]]
         c = sec.section(cls, optional=True)
         values[cls] = tuple(
             c.number(q, fallback[i], ge=0.0, le=1.0e6) for i, q in enumerate(QUANTITIES)
@@ -462,14 +465,20 @@ def _model_uncertainty(sec: Section, base: ModelUncertainty) -> ModelUncertainty
 def _uncertainty(sec: Section, wheelset_ids: list[str]) -> UncertaintyParams:
     d = UncertaintyParams()
     noise = sec.number("accelerometer_noise_m_s2", d.accelerometer_noise_m_s2, ge=0.0, le=100.0)
+    rough = sec.number("rough_threshold_m_s2", d.rough_threshold_m_s2, ge=0.0, le=100.0)
     default = _model_uncertainty(sec, d.default)
     per = _per_wheelset(sec, wheelset_ids, lambda ws: _model_uncertainty(ws, default))
     sec.finish()
-    return UncertaintyParams(accelerometer_noise_m_s2=noise, default=default, per_wheelset=per)
+    return UncertaintyParams(
+        accelerometer_noise_m_s2=noise,
+        rough_threshold_m_s2=rough,
+        default=default,
+        per_wheelset=per,
+    )
 
 
 def _uncertainty_dict(mu: ModelUncertainty) -> dict[str, Any]:
-    return {cls: dict(zip(QUANTITIES, getattr(mu, cls), strict=True)) for cls in CONDITION_CLASSES}
+    return {cls: dict(zip(QUANTITIES, mu.of(cls), strict=True)) for cls in CONDITION_CLASSES}
 
 
 def _shown(standard: float, key: str) -> str:
@@ -700,6 +709,7 @@ def params_to_mapping(p: MonitorParams, original: dict[str, Any] | None = None) 
     u = e.uncertainty
     uncertainty: dict[str, Any] = {
         "accelerometer_noise_m_s2": u.accelerometer_noise_m_s2,
+        "rough_threshold_m_s2": u.rough_threshold_m_s2,
         **_uncertainty_dict(u.default),
     }
     if u.per_wheelset:

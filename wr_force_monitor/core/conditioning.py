@@ -16,6 +16,7 @@ forever (position = first measurement, rate = 0).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -178,3 +179,75 @@ def cant_angle_measurement(
     fy = np.asarray(lateral_specific_force, dtype=np.float64)
     v2k = np.asarray(speed_m_s, dtype=np.float64) ** 2 * np.asarray(curvature, dtype=np.float64)
     return np.asarray(np.arcsin(np.clip((fy - v2k) / g, -0.2, 0.2)))
+
+
+#: Time constant [s] of each of the two first-order high-passes of the track-roughness
+#: indicator (cut-off 1 / (2 pi 0.5 s) = 0.32 Hz): below it lie the quasi-static lateral
+#: acceleration of curves and their transitions (two stages, so a ramp of V^2/R through a
+#: transition leaves no steady output), above it the wheelset's response to lateral
+#: irregularities (wavelengths up to ~30 m at 36 km/h).
+ROUGHNESS_HIGHPASS_S = 0.5
+#: Time constant [s] of the indicator's running mean square (its "1-s rms").
+ROUGHNESS_WINDOW_S = 1.0
+
+
+class RoughnessFilter:
+    """The track-roughness indicator [m/s^2]: the rms, over about
+    :data:`ROUGHNESS_WINDOW_S`, of the wheelset's lateral specific force high-passed
+    twice at :data:`ROUGHNESS_HIGHPASS_S` (docs/estimator.md, "Track roughness").
+
+    Three first-order recursions, all causal:
+
+        h1_k = c (x_k - x_{k-1}) + c h1_{k-1}          c = exp(-dt / T_hp)
+        h2_k = c (h1_k - h1_{k-1}) + c h2_{k-1}
+        m_k  = e h2_k^2 + (1 - e) m_{k-1}              e = 1 - exp(-dt / T_rms)
+        r_k  = sqrt(m_k)
+
+    each as the transfer function (``b``, ``a``) that :meth:`run` gives to lfilter and
+    :meth:`step` applies in lfilter's order of operations (direct form II transposed),
+    so batch and stream agree bit for bit. The filter starts as if the first sample had
+    been constant forever (h1 = h2 = m = 0).
+    """
+
+    __slots__ = ("_c", "_e", "_mc", "_me")
+
+    def __init__(self, dt_s: float) -> None:
+        if not (math.isfinite(dt_s) and dt_s > 0.0):
+            raise ValueError(f"roughness filter: sample period {dt_s!r} s must be > 0")
+        self._c = math.exp(-dt_s / ROUGHNESS_HIGHPASS_S)
+        self._mc = -self._c  # b1 = a1 of the high-passes
+        self._e = -math.expm1(-dt_s / ROUGHNESS_WINDOW_S)
+        self._me = -(1.0 - self._e)  # a1 of the mean square
+
+    def run(self, x: FloatArray) -> FloatArray:
+        """Batch: the indicator of the whole signal ``x`` (finite, 1-D)."""
+        x = np.asarray(x, dtype=np.float64)
+        if x.shape[0] == 0:
+            return np.zeros_like(x)
+        hp_b, hp_a = np.array([self._c, self._mc]), np.array([1.0, self._mc])
+        h1 = lfilter(hp_b, hp_a, x, zi=np.array([self._mc * x[0]]))[0]
+        h2 = lfilter(hp_b, hp_a, h1, zi=np.zeros(1))[0]
+        m = lfilter(np.array([self._e, 0.0]), np.array([1.0, self._me]), h2 * h2, zi=np.zeros(1))
+        return np.asarray(np.sqrt(m[0]))
+
+    def initial_state(self, x0: float) -> list[float]:
+        """The states (h1, h2, m) of a filter that has seen ``x0`` forever."""
+        return [self._mc * x0, 0.0, 0.0]
+
+    def step(self, x: float, state: list[float]) -> float:
+        """One sample on Python floats (the streaming path); updates ``state``."""
+        mc, me = self._mc, self._me
+        h1 = self._c * x + state[0]
+        state[0] = mc * x - mc * h1
+        h2 = self._c * h1 + state[1]
+        state[1] = mc * h1 - mc * h2
+        sq = h2 * h2
+        m = self._e * sq + state[2]
+        state[2] = 0.0 * sq - me * m
+        return math.sqrt(m)
+
+
+@lru_cache(maxsize=64)
+def roughness_filter(dt_s: float) -> RoughnessFilter:
+    """The :class:`RoughnessFilter` of a sample period (cached like the Kalman designs)."""
+    return RoughnessFilter(dt_s)

@@ -21,7 +21,12 @@ import numpy.typing as npt
 
 from wr_force_monitor.constants import GRAVITY, KMH_PER_M_S
 from wr_force_monitor.core.balance import specific_force_from_kinematics, wheelset_balance
-from wr_force_monitor.core.conditioning import SteadyStateFilter, rate_filter
+from wr_force_monitor.core.conditioning import (
+    RoughnessFilter,
+    SteadyStateFilter,
+    rate_filter,
+    roughness_filter,
+)
 from wr_force_monitor.core.corrections import CorrectionParams, correction_terms
 from wr_force_monitor.core.distribution import (
     DistributionParams,
@@ -61,6 +66,7 @@ from wr_force_monitor.core.uncertainty import (
     CURVE_CLASS_MIN_WEIGHT,
     Five,
     UncertaintyParams,
+    class_indices,
     combined,
     rate_impulse_response,
     sensor_noise,
@@ -171,6 +177,8 @@ class WheelsetEstimate:
     deficiency_mm: FloatArray
     distance_m: FloatArray
     offsets: FloatArray  # (n, 4) sensor offsets subtracted, core.offsets.OFFSET_CHANNELS
+    # track-roughness indicator [m/s^2] (core.conditioning.RoughnessFilter), NaN where invalid
+    roughness: FloatArray
     # standard uncertainties (core.uncertainty) [N], of Y/Q [-]; NaN where invalid
     u_H: FloatArray
     u_Q_L: FloatArray
@@ -596,8 +604,9 @@ def estimate_wheelset(
     )
     if distance_m is None:
         distance_m = distance_travelled(t, np.where(good, v, 0.0))
+    rough = np.where(good, _roughness(c, f_y, good), np.nan)
     wu = wheelset_uncertainty(params, ws.id)
-    unc = _uncertainties(wu, _creep_split(params), out, good)
+    unc = _uncertainties(wu, _creep_split(params), out, rough, good)
     H_a, Y_L_a, Y_R_a, Q_L_a, Q_R_a = out["H"], out["Y_L"], out["Y_R"], out["Q_L"], out["Q_R"]
     k = params.safety.alarm_coverage_factor
     if k != 0.0:  # the bounds the alarms judge (SafetyParams.alarm_coverage_factor)
@@ -629,6 +638,7 @@ def estimate_wheelset(
         safety=safety,
         distance_m=_as_array(distance_m),
         offsets=zero.applied,
+        roughness=rough,
         u_H=unc["u_H"],
         u_Q_L=unc["u_Q_L"],
         u_Q_R=unc["u_Q_R"],
@@ -641,13 +651,27 @@ def estimate_wheelset(
 
 
 class WheelsetUncertainty(NamedTuple):
-    """Per class (H, Q_out, Q_in, Y_out, Y_in) [N]: H and Q the model part combined with the
-    sensor noise, Y the model part alone; ``noise_y``: the noise of H, which reaches each
-    Y through the split's sensitivity (core.uncertainty.y_sensitivity)."""
+    """Per class of core.uncertainty.CONDITION_CLASSES (H, Q_out, Q_in, Y_out, Y_in) [N]: H
+    and Q the model part combined with the sensor noise, Y the model part alone;
+    ``noise_y``: the noise of H, which reaches each Y through the split's sensitivity
+    (core.uncertainty.y_sensitivity); ``rough_threshold`` [m/s^2] of the rough classes."""
 
-    tangent: Five
-    curve: Five
+    classes: tuple[Five, Five, Five, Five]
     noise_y: float
+    rough_threshold: float
+
+    @property
+    def tangent(self) -> Five:
+        return self.classes[0]
+
+    @property
+    def curve(self) -> Five:
+        return self.classes[1]
+
+
+def _roughness(c: ConditioningParams, f_y: FloatArray, good: BoolArray) -> FloatArray:
+    """The track-roughness indicator of the lateral specific force (invalid samples held)."""
+    return roughness_filter(1.0 / c.nominal_rate_hz).run(_hold_invalid(f_y, good))
 
 
 def _creep_split(params: EstimatorParams) -> bool:
@@ -680,18 +704,24 @@ def wheelset_uncertainty(params: EstimatorParams, wheelset_id: str) -> WheelsetU
         c = combined(m, noise)
         return (c[0], c[1], c[2], m[3], m[4])
 
-    return WheelsetUncertainty(of(model.tangent), of(model.curve), noise.Y)
+    t, cv, tr, cr = (of(m) for m in model.by_class())
+    return WheelsetUncertainty((t, cv, tr, cr), noise.Y, params.uncertainty.rough_threshold_m_s2)
 
 
 def _uncertainties(
-    wu: WheelsetUncertainty, creep: bool, out: dict[str, FloatArray], good: BoolArray
+    wu: WheelsetUncertainty,
+    creep: bool,
+    out: dict[str, FloatArray],
+    roughness: FloatArray,
+    good: BoolArray,
 ) -> dict[str, FloatArray]:
     """Per sample: the class's uncertainties on the left / right wheel, and of Y/Q."""
     w = np.asarray(out["weight"])
-    curved = w > CURVE_CLASS_MIN_WEIGHT
+    cls = class_indices(w, roughness, wu.rough_threshold)
+    table = np.asarray(wu.classes, dtype=np.float64)  # (class, quantity)
 
     def pick(i: int) -> FloatArray:
-        return np.where(good, np.where(curved, wu.curve[i], wu.tangent[i]), np.nan)
+        return np.where(good, table[cls, i], np.nan)
 
     u_h, u_qo, u_qi, m_yo, m_yi = (pick(i) for i in range(5))
     right = np.asarray(out["outer_is_right"], dtype=bool)
@@ -770,6 +800,7 @@ class SampleEstimate(NamedTuple):
     deficiency_mm: float
     distance_m: float
     offsets: tuple[float, float, float, float]
+    roughness: float
     u_H: float
     u_Q_L: float
     u_Q_R: float
@@ -816,6 +847,9 @@ class StreamingEstimator:
         self._core = _ScalarCore(params, self.wheelset)
         self._zero = OffsetStream(params.zeroing, c.nominal_rate_hz)
         self._u = wheelset_uncertainty(params, wheelset_id)
+        self._rough: RoughnessFilter = roughness_filter(1.0 / c.nominal_rate_hz)
+        self._rough_state: list[float] | None = None  # None before a good sample
+        self._last_f_y = 0.0
         self._creep = _creep_split(params)
         self._k_alarm = params.safety.alarm_coverage_factor
         self._safety = SafetyStream(_limits(params, self.wheelset), params.safety)
@@ -874,6 +908,12 @@ class StreamingEstimator:
             )
         if good:
             self._last_pos = (dz_L, dz_R, dy_L, dy_R)
+            self._last_f_y = f_y
+            if self._rough_state is None:
+                self._rough_state = self._rough.initial_state(f_y)
+        rough_state = self._rough_state
+        # the roughness filter sees the last good f_y on an invalid sample, as in batch
+        rough = self._rough.step(self._last_f_y, rough_state) if rough_state is not None else 0.0
         states = self._states
         if states is None and good:
             # the filter starts as if the first good positions had been constant forever
@@ -944,7 +984,9 @@ class StreamingEstimator:
         distance = self._distance
         if good:
             wu = self._u
-            u_h, u_qo, u_qi, m_yo, m_yi = wu.curve if w > CURVE_CLASS_MIN_WEIGHT else wu.tangent
+            u_h, u_qo, u_qi, m_yo, m_yi = wu.classes[  # class_indices, written out
+                (1 if w > CURVE_CLASS_MIN_WEIGHT else 0) + (2 if rough > wu.rough_threshold else 0)
+            ]
             q_out, q_in = (Q_R, Q_L) if right else (Q_L, Q_R)
             q_sum = q_out + q_in  # load_shares_scalar written out
             if q_sum != 0.0:
@@ -962,7 +1004,7 @@ class StreamingEstimator:
             u_yql = yq_uncertainty_scalar(Y_L, Q_L, u_yl, u_ql)
             u_yqr = yq_uncertainty_scalar(-Y_R, Q_R, u_yr, u_qr)
         else:
-            u_h = u_ql = u_qr = u_yl = u_yr = u_yql = u_yqr = _NAN
+            u_h = u_ql = u_qr = u_yl = u_yr = u_yql = u_yqr = rough = _NAN
         k = self._k_alarm
         if k != 0.0:  # the bounds the alarms judge, as estimate_wheelset
             safety = self._safety.push(
@@ -999,6 +1041,7 @@ class StreamingEstimator:
             d,
             distance,
             self._zero.applied,
+            rough,
             u_h,
             u_ql,
             u_qr,

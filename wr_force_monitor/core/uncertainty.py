@@ -55,13 +55,20 @@ FloatArray = npt.NDArray[np.float64]
 #: Quantities with a model uncertainty, in the estimator's outer/inner convention.
 QUANTITIES: tuple[str, ...] = ("H", "Q_out", "Q_in", "Y_out", "Y_in")
 #: Condition classes the estimator tells apart by itself: curve weight up to or above
-#: :data:`CURVE_CLASS_MIN_WEIGHT`.
-CONDITION_CLASSES: tuple[str, ...] = ("tangent", "curve")
+#: :data:`CURVE_CLASS_MIN_WEIGHT`, times track roughness (core.conditioning.RoughnessFilter)
+#: up to or above ``uncertainty.rough_threshold_m_s2``; the index of :func:`class_indices`.
+CONDITION_CLASSES: tuple[str, ...] = ("tangent", "curve", "tangent_rough", "curve_rough")
+#: The smooth class each rough class falls back to (a parameter file without it).
+SMOOTH_OF: dict[str, str] = {"tangent_rough": "tangent", "curve_rough": "curve"}
 #: Curve weight w (core.track.curve_weight, |kappa| R_full) above which a sample is in the
 #: ``curve`` class. Not 0: with sensor noise the estimated curvature, and so w, is never 0
 #: (on the validation runs' tangent track median w 0.01; every arc sample has w = 1); 0.1
 #: is an estimated radius of 10 km with the shipped R_full of 1000 m.
 CURVE_CLASS_MIN_WEIGHT = 0.1
+#: Track-roughness indicator [m/s^2] above which a sample is in a rough class, when the
+#: parameter file gives none: the threshold ``calibrate --validation`` chose on the
+#: validation runs of config/campaign/ (docs/estimator.md, "Track roughness").
+ROUGH_THRESHOLD_M_S2 = 0.024
 #: Two-sided 95 % coverage factor of a normal distribution.
 COVERAGE_FACTOR_95 = 1.959963984540054
 
@@ -76,6 +83,19 @@ class ModelUncertainty:
 
     tangent: Five = _ZERO5
     curve: Five = _ZERO5
+    #: None: the smooth class's values (:data:`SMOOTH_OF`)
+    tangent_rough: Five | None = None
+    curve_rough: Five | None = None
+
+    def by_class(self) -> tuple[Five, Five, Five, Five]:
+        """The classes' values in the order of :data:`CONDITION_CLASSES`."""
+        tr = self.tangent if self.tangent_rough is None else self.tangent_rough
+        cr = self.curve if self.curve_rough is None else self.curve_rough
+        return (self.tangent, self.curve, tr, cr)
+
+    def of(self, cls: str) -> Five:
+        """The values of one class of :data:`CONDITION_CLASSES`."""
+        return self.by_class()[CONDITION_CLASSES.index(cls)]
 
 
 @dataclass(frozen=True)
@@ -84,6 +104,8 @@ class UncertaintyParams:
 
     #: std of one axle-box accelerometer sample, each axis [m/s^2]
     accelerometer_noise_m_s2: float = 0.02
+    #: track roughness [m/s^2] above which a sample is in a rough class
+    rough_threshold_m_s2: float = ROUGH_THRESHOLD_M_S2
     default: ModelUncertainty = field(default_factory=ModelUncertainty)
     per_wheelset: dict[str, ModelUncertainty] = field(default_factory=dict)
 
@@ -136,6 +158,17 @@ def sensor_noise(
     var_q = ((0.5 + a) ** 2 + (0.5 - a) ** 2) * var_fz + (m / 2.0) ** 2 * var_acc
     var_q += lever * lever * var_h
     return SensorNoise(H=math.sqrt(var_h), Q=math.sqrt(var_q), Y=math.sqrt(var_h))
+
+
+def class_indices(weight: FloatArray, roughness: FloatArray, rough_threshold: float) -> FloatArray:
+    """Index into :data:`CONDITION_CLASSES` per sample (integers 0..3): 1 if the curve
+    weight is above :data:`CURVE_CLASS_MIN_WEIGHT`, plus 2 if the roughness is above the
+    threshold (a NaN roughness counts as smooth). The streaming estimator writes it out."""
+    w = np.asarray(weight, dtype=np.float64)
+    r = np.asarray(roughness, dtype=np.float64)
+    return np.asarray(
+        np.where(w > CURVE_CLASS_MIN_WEIGHT, 1, 0) + np.where(r > rough_threshold, 2, 0)
+    )
 
 
 def y_sensitivity(
@@ -216,4 +249,4 @@ def root_sum_square(a: ModelUncertainty, b: ModelUncertainty) -> ModelUncertaint
             math.hypot(x[4], y[4]),
         )
 
-    return ModelUncertainty(rss(a.tangent, b.tangent), rss(a.curve, b.curve))
+    return ModelUncertainty(*(rss(x, y) for x, y in zip(a.by_class(), b.by_class(), strict=True)))

@@ -67,16 +67,18 @@ from wr_force_monitor.core.surrogate import FitResult, LinearModel, fit_linear_m
 from wr_force_monitor.core.track import is_canted
 from wr_force_monitor.core.uncertainty import (
     CONDITION_CLASSES,
-    CURVE_CLASS_MIN_WEIGHT,
     QUANTITIES,
+    SMOOTH_OF,
     ModelUncertainty,
     UncertaintyParams,
+    class_indices,
     extra_component_n,
     model_uncertainty_n,
     root_sum_square,
 )
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S
+from wr_force_monitor.evaluation.run_conditions import run_conditions
 from wr_force_monitor.evaluation.runs import RunData
 
 FloatArray = npt.NDArray[np.float64]
@@ -529,9 +531,12 @@ def _run_residuals(
         }
         t = np.asarray(est.t_s, dtype=np.float64)
         used = est.valid & (t >= t[0] + skip_start_s) if t.size else est.valid
-        curved = np.asarray(est.weight) > CURVE_CLASS_MIN_WEIGHT
+        idx = class_indices(
+            est.weight, est.roughness, params.estimator.uncertainty.rough_threshold_m_s2
+        )
         per_cls = out.setdefault(wid, {})
-        for cls, mask in zip(CONDITION_CLASSES, (used & ~curved, used & curved), strict=True):
+        for i, cls in enumerate(CONDITION_CLASSES):
+            mask = used & (idx == i)
             per_cls[cls] = {q: ((value[q] - ref[q])[mask], u[q][mask]) for q in QUANTITIES}
     return out
 
@@ -614,10 +619,15 @@ def cross_validated_residuals(
 
 
 def _model_uncertainty(per_class: dict[str, dict[str, FloatArray]]) -> ModelUncertainty:
-    values = {
-        cls: tuple(model_uncertainty_n(per_class[cls][q]) for q in QUANTITIES)
-        for cls in CONDITION_CLASSES
-    }
+    """q95 / 1.96 per class and quantity; a rough class without residuals (the noise-free
+    calibration runs on smooth track seldom reach it) takes its smooth class's values."""
+    values: dict[str, tuple[float, ...]] = {}
+    for cls in CONDITION_CLASSES:
+        per_q = per_class[cls]
+        if cls in SMOOTH_OF and not any(np.isfinite(per_q[q]).any() for q in QUANTITIES):
+            values[cls] = values[SMOOTH_OF[cls]]
+        else:
+            values[cls] = tuple(model_uncertainty_n(per_q[q]) for q in QUANTITIES)
     return ModelUncertainty(**values)  # type: ignore[arg-type]
 
 
@@ -629,6 +639,7 @@ def _from_residuals(res: PerClass, params: MonitorParams, per_wheelset: bool) ->
     per = {wid: _model_uncertainty(r) for wid, r in res.items()} if per_wheelset else {}
     return UncertaintyParams(
         accelerometer_noise_m_s2=params.estimator.uncertainty.accelerometer_noise_m_s2,
+        rough_threshold_m_s2=params.estimator.uncertainty.rough_threshold_m_s2,
         default=_model_uncertainty(pooled),
         per_wheelset=per,
     )
@@ -657,6 +668,86 @@ def validation_component(
     return ModelUncertainty(**values)  # type: ignore[arg-type]
 
 
+#: Candidate thresholds of :func:`choose_rough_threshold` [m/s^2]: log-spaced, 1e-3 .. 1.
+ROUGH_THRESHOLD_CANDIDATES: FloatArray = np.geomspace(1.0e-3, 1.0, 301)
+
+
+def irregular_track(run: RunData) -> bool | None:
+    """Whether a run's scenario has track irregularities; None without a scenario."""
+    cond = run_conditions(run.scenario, 0.0)
+    return None if cond is None else cond.irregularities != "none"
+
+
+@dataclass(frozen=True)
+class RoughThreshold:
+    """The threshold chosen and the separation it gives (pooled samples, per label)."""
+
+    threshold_m_s2: float
+    smooth_below_pct: float  # smooth-track samples at or below the threshold
+    irregular_above_pct: float  # irregular-track samples above it
+    smooth_median_m_s2: float
+    irregular_median_m_s2: float
+    runs: int
+
+
+def _used_roughness(run: RunData, params: MonitorParams, skip_start_s: float) -> FloatArray:
+    parts = []
+    for est in run.estimate(params).values():
+        t = np.asarray(est.t_s, dtype=np.float64)
+        used = est.valid & (t >= t[0] + skip_start_s) if t.size else est.valid
+        parts.append(np.asarray(est.roughness)[used])
+    return np.concatenate(parts) if parts else np.zeros(0)
+
+
+def choose_rough_threshold(
+    runs: Sequence[RunData],
+    params: MonitorParams,
+    skip_start_s: float = UNCERTAINTY_SKIP_START_S,
+) -> RoughThreshold | None:
+    """The track-roughness threshold that best tells the samples of ``runs`` (calibration
+    and validation runs, never test runs) on irregular track from those on smooth track,
+    by their scenario: the candidate of :data:`ROUGH_THRESHOLD_CANDIDATES` with the
+    highest balanced accuracy (mean of the two shares classed right), the median of the
+    best if several tie. None when the runs lack either kind."""
+    smooth: list[FloatArray] = []
+    rough: list[FloatArray] = []
+    for run in runs:
+        label = irregular_track(run)
+        if label is not None:
+            (rough if label else smooth).append(_used_roughness(run, params, skip_start_s))
+    if not smooth or not rough:
+        return None
+    a, b = np.concatenate(smooth), np.concatenate(rough)
+    if a.size == 0 or b.size == 0:
+        return None
+    t, below, above = separating_threshold(a, b)
+    return RoughThreshold(
+        t,
+        100.0 * below,
+        100.0 * above,
+        float(np.median(a)),
+        float(np.median(b)),
+        len(smooth) + len(rough),
+    )
+
+
+def separating_threshold(smooth: FloatArray, rough: FloatArray) -> tuple[float, float, float]:
+    """(threshold, share of ``smooth`` at or below it, share of ``rough`` above it): the
+    candidate of :data:`ROUGH_THRESHOLD_CANDIDATES` with the highest sum of the two shares
+    (balanced accuracy), the middle one of the best if several tie. Both non-empty."""
+    a, b = (
+        np.sort(np.asarray(smooth, dtype=np.float64)),
+        np.sort(np.asarray(rough, dtype=np.float64)),
+    )
+    cand = ROUGH_THRESHOLD_CANDIDATES
+    below = np.searchsorted(a, cand, side="right") / a.size
+    above = 1.0 - np.searchsorted(b, cand, side="right") / b.size
+    score = below + above
+    best = np.flatnonzero(score == score.max())
+    i = int(best[best.size // 2])
+    return float(cand[i]), float(below[i]), float(above[i])
+
+
 @dataclass(frozen=True)
 class UncertaintyFit:
     """The model part written (``params``) and how it was made (module docstring, 3.)."""
@@ -668,6 +759,7 @@ class UncertaintyFit:
     validation: ModelUncertainty | None  # None: no validation runs given
     validation_runs: tuple[str, ...]
     notes: tuple[str, ...]
+    rough: RoughThreshold | None = None  # None: the threshold of the base parameters kept
 
 
 def fit_uncertainty(
@@ -688,6 +780,10 @@ def fit_uncertainty(
     from). ``per_wheelset``: a block per wheelset besides the default, as ``calibrate
     --per-wheelset`` writes; ``samples``: the runs' samples if already gathered.
     """
+    rough = choose_rough_threshold([*runs, *validation], params) if validation else None
+    if rough is not None:
+        unc = replace(params.estimator.uncertainty, rough_threshold_m_s2=rough.threshold_m_s2)
+        params = with_estimator(params, uncertainty=unc)
     cv = cross_validated_residuals(runs, params, per_wheelset=per_wheelset, samples=samples)
     in_sample = _from_residuals(residuals(runs, params), params, per_wheelset)
     cross = _from_residuals(cv.residuals, params, per_wheelset)
@@ -708,22 +804,35 @@ def fit_uncertainty(
         extra,
         tuple(r.name for r in validation),
         cv.notes,
+        rough,
     )
 
 
 def _model_table(title: str, u: UncertaintyParams) -> str:
-    lines = [f"{title:<34} {'class':<8} " + " ".join(f"{q:>7}" for q in QUANTITIES)]
+    lines = [f"{title:<34} {'class':<13} " + " ".join(f"{q:>7}" for q in QUANTITIES)]
     for name, mu in (("default", u.default), *u.per_wheelset.items()):
         for cls in CONDITION_CLASSES:
-            vals = " ".join(f"{x:7.0f}" for x in getattr(mu, cls))
-            lines.append(f"{name:<34} {cls:<8} {vals}")
+            vals = " ".join(f"{x:7.0f}" for x in mu.of(cls))
+            lines.append(f"{name:<34} {cls:<13} {vals}")
     return "\n".join(lines)
 
 
 def uncertainty_budget(uf: UncertaintyFit) -> str:
     """How the model part was made: in-sample (not used), cross-validated, the validation
     component and the model part written [N]."""
+    u = uf.params
+    if uf.rough is not None:
+        r = uf.rough
+        head = (
+            f"rough classes: track roughness > {r.threshold_m_s2:.4g} m/s^2, chosen on {r.runs} "
+            f"calibration/validation runs (median smooth {r.smooth_median_m_s2:.4f}, irregular "
+            f"{r.irregular_median_m_s2:.4f} m/s^2; {r.smooth_below_pct:.1f} % of smooth-track "
+            f"samples below, {r.irregular_above_pct:.1f} % of irregular-track samples above)"
+        )
+    else:
+        head = f"rough classes: track roughness > {u.rough_threshold_m_s2:.4g} m/s^2 (base file)"
     parts = [
+        head,
         _model_table("in-sample (for comparison) [N]", replace(uf.in_sample, per_wheelset={})),
         _model_table(
             f"cross-validated ({uf.folds} folds) [N]", replace(uf.cross_validated, per_wheelset={})

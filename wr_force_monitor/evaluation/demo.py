@@ -240,6 +240,21 @@ def run_campaign(
     )
     calibrated.write_text(params_to_yaml(params, original_mapping(params_path), header=header))
     final = load_params(calibrated)  # what the node and replay will read
+    val_final = [evaluate_run(r, final) for r in _progress(val_runs, "validation", progress)]
+    say(
+        "Coverage of the 95 % band (validation runs, the calibrated file; the runs its "
+        "uncertainty and rough threshold were chosen on; wheelsets pooled per class):"
+    )
+    val_cov = {ev.name: evaluation_coverage(ev) for ev in val_final}
+    say(
+        coverage_table(
+            [
+                *coverage_by_class(val_cov, conditions),
+                ("all validation runs", pooled(val_cov.values())),
+            ]
+        )
+    )
+    say()
     evals: list[RunEvaluation] = []
     for spec in _progress(test, "evaluate", progress):
         evals.append(evaluate_run(runs[spec.name], final))

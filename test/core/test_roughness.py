@@ -25,7 +25,10 @@ from wr_force_monitor.core.uncertainty import (
     UncertaintyParams,
     class_indices,
 )
-from wr_force_monitor.evaluation.calibration import separating_threshold
+from wr_force_monitor.evaluation.calibration import (
+    ROUGH_THRESHOLD_CANDIDATES,
+    separating_threshold,
+)
 
 from .helpers import ROOT, ita_params
 from .test_validity import FIELDS, _run
@@ -155,8 +158,12 @@ def test_a_file_without_rough_classes_keeps_its_smooth_values() -> None:
 
 
 def test_the_shipped_threshold_is_the_one_chosen_and_in_the_file() -> None:
-    p = load_params(ROOT / "config" / "ita_tram.yaml")
-    assert p.estimator.uncertainty.rough_threshold_m_s2 == ROUGH_THRESHOLD_M_S2
+    """The default is the demo's choice, rounded; the calibrated file carries the choice
+    itself (a candidate of the grid); the base file none, so the default."""
+    t = load_params(ROOT / "config" / "ita_tram.yaml").estimator.uncertainty.rough_threshold_m_s2
+    assert t == pytest.approx(ROUGH_THRESHOLD_M_S2, abs=5e-5)
+    assert np.min(np.abs(ROUGH_THRESHOLD_CANDIDATES - t)) < 1e-15
+    assert ita_params().estimator.uncertainty.rough_threshold_m_s2 == ROUGH_THRESHOLD_M_S2
 
 
 def test_separating_threshold_by_hand() -> None:

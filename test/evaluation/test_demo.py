@@ -57,7 +57,7 @@ def _u(params: MonitorParams) -> list[float]:
 
 def _u_of(u: UncertaintyParams) -> list[float]:
     blocks = [u.default, *(u.per_wheelset[w] for w in sorted(u.per_wheelset))]
-    return [x for m in blocks for x in (*m.tangent, *m.curve)]
+    return [x for m in blocks for five in m.by_class() for x in five]
 
 
 def test_campaign_writes_files_and_reuses_runs(tmp_path: Path) -> None:

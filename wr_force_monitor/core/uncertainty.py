@@ -9,7 +9,9 @@ Every published Q, Y, H and Y/Q carries a standard uncertainty u (k = 1; the
   inwards as the estimator forms them), estimated out of sample by
   evaluation.calibration.fit_uncertainty. The class is what the estimator
   itself sees: ``tangent`` (curve weight w <= :data:`CURVE_CLASS_MIN_WEIGHT`)
-  or ``curve`` (above). Two
+  or ``curve`` (above), each smooth or rough (``tangent_rough``, ``curve_rough``:
+  the track-roughness indicator core.conditioning.RoughnessFilter above
+  ``rough_threshold_m_s2``; :func:`class_indices`). Two
   independent components, added in quadrature (:func:`root_sum_square`):
   ``q95(|r|) / 1.96`` of the leave-runs-out residuals r of the calibration
   runs (:func:`model_uncertainty_n`: the u whose normal band covers 95 % of
@@ -68,7 +70,7 @@ CURVE_CLASS_MIN_WEIGHT = 0.1
 #: Track-roughness indicator [m/s^2] above which a sample is in a rough class, when the
 #: parameter file gives none: the threshold ``calibrate --validation`` chose on the
 #: validation runs of config/campaign/ (docs/estimator.md, "Track roughness").
-ROUGH_THRESHOLD_M_S2 = 0.024
+ROUGH_THRESHOLD_M_S2 = 0.0204
 #: Two-sided 95 % coverage factor of a normal distribution.
 COVERAGE_FACTOR_95 = 1.959963984540054
 

@@ -20,7 +20,9 @@ From runs that carry truth:
 
 3. for exactly those coefficients, the model part of the uncertainty
    (core/uncertainty.py) per wheelset, condition class (tangent: w <= 0.1,
-   curve: above; core.uncertainty.CURVE_CLASS_MIN_WEIGHT) and quantity, estimated out of sample (:func:`fit_uncertainty`;
+   curve: above; core.uncertainty.CURVE_CLASS_MIN_WEIGHT; each smooth or rough, the
+   track-roughness threshold chosen on the validation runs first,
+   :func:`choose_rough_threshold`) and quantity, estimated out of sample (:func:`fit_uncertainty`;
    the first ``skip_start_s`` of each run left out, as the evaluation does):
 
    * **cross-validated**: leave-runs-out over the calibration runs (run i in
@@ -704,8 +706,8 @@ def choose_rough_threshold(
     params: MonitorParams,
     skip_start_s: float = UNCERTAINTY_SKIP_START_S,
 ) -> RoughThreshold | None:
-    """The track-roughness threshold that best tells the samples of ``runs`` (calibration
-    and validation runs, never test runs) on irregular track from those on smooth track,
+    """The track-roughness threshold that best tells the samples of ``runs`` (validation
+    runs, never test runs) on irregular track from those on smooth track,
     by their scenario: the candidate of :data:`ROUGH_THRESHOLD_CANDIDATES` with the
     highest balanced accuracy (mean of the two shares classed right), the median of the
     best if several tie. None when the runs lack either kind."""
@@ -780,7 +782,9 @@ def fit_uncertainty(
     from). ``per_wheelset``: a block per wheelset besides the default, as ``calibrate
     --per-wheelset`` writes; ``samples``: the runs' samples if already gathered.
     """
-    rough = choose_rough_threshold([*runs, *validation], params) if validation else None
+    # on the validation runs: they carry the sensor noise the indicator sees in service
+    # (the calibration runs are noise-free, their indicator is some 3 x lower)
+    rough = choose_rough_threshold(validation, params) if validation else None
     if rough is not None:
         unc = replace(params.estimator.uncertainty, rough_threshold_m_s2=rough.threshold_m_s2)
         params = with_estimator(params, uncertainty=unc)
@@ -825,7 +829,7 @@ def uncertainty_budget(uf: UncertaintyFit) -> str:
         r = uf.rough
         head = (
             f"rough classes: track roughness > {r.threshold_m_s2:.4g} m/s^2, chosen on {r.runs} "
-            f"calibration/validation runs (median smooth {r.smooth_median_m_s2:.4f}, irregular "
+            f"validation runs (median smooth {r.smooth_median_m_s2:.4f}, irregular "
             f"{r.irregular_median_m_s2:.4f} m/s^2; {r.smooth_below_pct:.1f} % of smooth-track "
             f"samples below, {r.irregular_above_pct:.1f} % of irregular-track samples above)"
         )

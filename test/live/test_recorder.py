@@ -202,3 +202,44 @@ def test_no_run_record_when_there_is_nothing_to_say(tmp_path: Path) -> None:
     (path,) = sorted((tmp_path / "rec").glob("*.mcap"))
     with path.open("rb") as f:
         assert "run" not in {m.name for m in make_reader(f).iter_metadata()}
+
+
+def test_the_writer_thread_writes_what_one_by_one_writes(tmp_path: Path) -> None:
+    """The writer thread's batches (columns, channel ids by first appearance) give the
+    same file, byte for byte, as one write per message in queue order; a message object
+    between two flushes keeps its place."""
+    from wr_force_monitor.bag.rotating import RotatingBagWriter
+
+    jobs: list[tuple[str, str | None, object, int, int]] = []
+    for i in range(300):
+        t = 10**9 + i * 10_000_000
+        jobs.append(
+            ("/b/imu", "sensor_msgs/msg/Imu", serialize_message(imu(t, "x", (0, 0, i))), t + 1, t)
+        )
+        jobs.append(
+            ("/a/speed", "geometry_msgs/msg/TwistStamped", serialize_message(speed(t, i)), t + 2, t)
+        )
+        if i % 100 == 50:
+            jobs.append(("/c/speed", None, speed(t, -i), t + 3, t))  # a message object
+    topics = {job[0] for job in jobs}
+    folders = {kind: tmp_path / kind / "rec" for kind in ("thread", "direct")}
+    rec = NodeRecorder(rp(folders["thread"], compression="zstd", chunk_size_kb=4.0), topics, {})
+    for topic, type_name, data, log_ns, pub_ns in jobs:
+        if type_name is None:
+            rec.flush()
+            rec.record(topic, data, log_ns)
+            rec.flush()
+        else:
+            assert isinstance(data, bytes)
+            rec.record_serialized(topic, type_name, data, log_ns, pub_ns)
+    rec.close()
+    with RotatingBagWriter(folders["direct"], compression="zstd", chunk_size=4096) as w:
+        for topic, type_name, data, log_ns, pub_ns in jobs:
+            if type_name is None:
+                w.write(topic, data, log_ns)
+            else:
+                assert isinstance(data, bytes)
+                w.write_serialized(topic, type_name, data, log_ns, pub_ns)
+    (a,), (b,) = (sorted(f.glob("*.mcap")) for f in folders.values())
+    assert a.name == b.name and rec.messages == len(jobs)
+    assert a.read_bytes() == b.read_bytes()

@@ -443,8 +443,14 @@ class BagWriter:
                 raise BagError(
                     f"write_serialized_batch: {label} = {bad} must be within 0 .. 2^64-1 ns"
                 )
+        channels = self._channels  # a topic known under this type name: no normalization
         ids = np.array(
-            [self.register_topic(t, ty) for t, ty in zip(topics, type_names, strict=True)],
+            [
+                known[0]
+                if (known := channels.get(t)) is not None and known[1] == ty
+                else self.register_topic(t, ty)
+                for t, ty in zip(topics, type_names, strict=True)
+            ],
             dtype=np.uint16,
         )
         channel_ids = ids[index]

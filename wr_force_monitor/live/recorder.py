@@ -191,27 +191,30 @@ class NodeRecorder:
                     qos = self._pending_qos.pop(topic, None)
                     if qos is not None:
                         w.set_qos(topic, qos)
-                for topic, type_name, data, log_ns, _ in batch:
-                    if type_name is None:  # a message object (rare): serialized one by one
-                        w.write(topic, data, log_ns)
-                        self.messages += 1
-                serialized = [job for job in batch if job[1] is not None]
-                for topic, type_name, *_ in serialized:
-                    assert type_name is not None
-                    if topic not in index or type_names[index[topic]] != type_name:
-                        index[topic] = len(topics)
-                        topics.append(topic)
-                        type_names.append(type_name)
-                if serialized:
+                if any(job[1] is None for job in batch):  # message objects (rare): first,
+                    for topic, type_name, data, log, _ in batch:  # serialized one by one
+                        if type_name is None:
+                            w.write(topic, data, log)
+                            self.messages += 1
+                    batch = [job for job in batch if job[1] is not None]
+                if batch:
+                    # the batch as columns (one transpose in C, not a Python pass per column)
+                    names, kinds, datas, log_ns, pub_ns = zip(*batch, strict=True)
+                    # topics in their order of first appearance (the file's channel ids follow it)
+                    for topic, type_name in dict.fromkeys(zip(names, kinds, strict=True)):
+                        if topic not in index or type_names[index[topic]] != type_name:
+                            index[topic] = len(topics)
+                            topics.append(topic)
+                            type_names.append(type_name)
                     w.write_serialized_batch(
                         topics,
                         type_names,
-                        np.fromiter((index[j[0]] for j in serialized), np.int64, len(serialized)),
-                        [j[2] for j in serialized],
-                        np.fromiter((j[3] for j in serialized), np.int64, len(serialized)),
-                        np.fromiter((j[4] for j in serialized), np.int64, len(serialized)),
+                        np.fromiter(map(index.__getitem__, names), np.int64, len(names)),
+                        datas,
+                        np.array(log_ns, dtype=np.int64),
+                        np.array(pub_ns, dtype=np.int64),
                     )
-                    self.messages += len(serialized)
+                    self.messages += len(names)
             except BagError as exc:
                 self.error = str(exc)
             self._writing = False

@@ -7,8 +7,13 @@ subscribes to the node's safety outputs, all over DDS on loopback.
 - latency: from just before the last input of a sample (its deflection
   message) is published to the arrival of that sample's last wrench in a
   separate receiving process (two DDS hops and the receiver's rclpy callback
-  included: an upper bound);
-- CPU share: the node process's user + system time over the run / wall time;
+  included: an upper bound); p50, p99 and max are of the samples after each
+  wheelset's first ``PERIOD_INTERVALS + 1``, which the node holds until their
+  sample period is measured (core/sample_period.py; that hold, up to 0.17 s at
+  100 Hz, is printed apart as the start-up hold);
+- CPU share: the node process's user + system time over the run / wall time, and
+  the same by thread: ``main`` (the input loop and callbacks), ``python`` (the other
+  Python threads: the recorder's writer, the parameter services), ``dds`` (FastDDS's);
 - sustained rate: the highest rate at which >= 99 % of the samples come out
   and the p99 latency stays below 20 ms (no backlog building up).
 
@@ -49,6 +54,7 @@ sys.path.insert(0, str(ROOT))
 
 from test.live.synthetic import sensor_messages  # noqa: E402
 from wr_force_monitor.config.params import MonitorParams, load_params  # noqa: E402
+from wr_force_monitor.core.sample_period import PERIOD_INTERVALS  # noqa: E402
 
 DOMAIN = 180 + os.getpid() % 20
 EXECUTOR = os.environ.get("BENCH_NODE_EXECUTOR", "waitset")
@@ -58,6 +64,31 @@ STAMP = struct.Struct("<iI")
 def cpu_seconds(pid: int) -> float:
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def thread_cpu_seconds(pid: int) -> dict[str, float]:
+    """CPU seconds of a process's threads by kind: ``main`` (the Python main thread: the
+    node's input loop and callbacks), ``python`` (its other Python threads: the recorder's
+    writer, the parameter services) and ``dds`` (FastDDS's own threads, named ``dds.*``)."""
+    out = {"main": 0.0, "python": 0.0, "dds": 0.0}
+    tick = os.sysconf("SC_CLK_TCK")
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            stat = (task / "stat").read_text()
+        except OSError:  # the thread ended meanwhile
+            continue
+        name = stat[stat.index("(") + 1 : stat.rindex(")")]
+        fields = stat.rsplit(")", 1)[1].split()
+        out[thread_kind(pid, int(task.name), name)] += (int(fields[11]) + int(fields[12])) / tick
+    return out
+
+
+def thread_kind(pid: int, tid: int, name: str) -> str:
+    """``main``, ``dds`` or ``python`` (:func:`thread_cpu_seconds`) for thread ``tid`` of ``pid``
+    named ``name`` (the kernel's name: Python's own threads are all called after the program)."""
+    if tid == pid:
+        return "main"
+    return "dds" if name.startswith("dds.") else "python"
 
 
 def output_topics(params: MonitorParams, outputs: str) -> tuple[str, list[str]]:
@@ -132,6 +163,8 @@ def run_rate(
     outputs: str = "one",
     recorder: Path | None = None,
 ) -> dict[str, float]:
+    """One run of the node (or the floor node) at ``rate_hz``; CPU shares are of one core
+    (``cpu_share_main``, ``_python``, ``_dds``: by thread, :func:`thread_cpu_seconds`)."""
     import rclpy
     from rclpy.context import Context
     from rclpy.node import Node
@@ -178,6 +211,7 @@ def run_rate(
     sent: dict[int, int] = {}
     t0 = time.monotonic_ns()
     cpu0 = cpu_seconds(child.pid)
+    threads0 = thread_cpu_seconds(child.pid)
     own0 = time.process_time()
     first = msgs[0][0]
     for t_ns, topic, msg in msgs:
@@ -189,6 +223,7 @@ def run_rate(
         pubs[topic].publish(msg)
     wall = (time.monotonic_ns() - t0) * 1e-9
     cpu = cpu_seconds(child.pid) - cpu0
+    threads = {k: v - threads0[k] for k, v in thread_cpu_seconds(child.pid).items()}
     own = time.process_time() - own0
     time.sleep(1.0)  # the last outputs on their way
     for proc in (receiver, child):
@@ -200,7 +235,13 @@ def run_rate(
     ctx.try_shutdown()
     stamps, arrivals = np.load(arrivals_file)
     got = dict(zip(stamps.tolist(), arrivals.tolist(), strict=True))
-    lat = np.array([got[k] - sent[k] for k in sent if k in got]) * 1e-6
+    # The node holds each wheelset's first PERIOD_INTERVALS + 1 samples until their period
+    # is measured (core/sample_period.py): their latency is that start-up hold (up to
+    # 0.17 s at 100 Hz, about 1 % of a 20 s run: it alone would set the p99), reported
+    # apart as ``startup_ms``; p50/p99/max are of the samples after it, floor and node alike.
+    held = sorted(sent)[: PERIOD_INTERVALS + 1]
+    startup = [got[k] - sent[k] for k in held if k in got]
+    lat = np.array([got[k] - sent[k] for k in sorted(sent)[len(held) :] if k in got]) * 1e-6
     recorded = float("nan")
     if recorder is not None and not floor:
         recorded = recorded_share(recorder / f"rec_{rate_hz:g}", len(msgs), len(stamps))
@@ -208,11 +249,13 @@ def run_rate(
         "recorded": recorded,
         "load": os.getloadavg()[0],
         "rate_hz": rate_hz,
-        "received": len(lat) / max(len(sent), 1),
+        "received": (len(lat) + len(startup)) / max(len(sent), 1),
         "p50_ms": float(np.percentile(lat, 50)) if lat.size else float("nan"),
         "p99_ms": float(np.percentile(lat, 99)) if lat.size else float("nan"),
         "max_ms": float(lat.max()) if lat.size else float("nan"),
+        "startup_ms": max(startup) * 1e-6 if startup else float("nan"),
         "cpu_share": cpu / wall,
+        **{f"cpu_share_{kind}": seconds / wall for kind, seconds in threads.items()},
         "publisher_cpu_share": own / wall,  # this script's own publishing (same 2 cores)
     }
 
@@ -233,6 +276,12 @@ def recorded_share(folder: Path, inputs_sent: int, samples_out: int) -> float:
                 if info.topic not in ("/diagnostics", "/wr_force_monitor/alarms")
             )
     return n / max(inputs_sent + 18 * samples_out, 1)
+
+
+def threads(r: dict[str, float]) -> str:
+    return ", ".join(
+        f"{kind} {100 * r[f'cpu_share_{kind}']:.1f}" for kind in ("main", "python", "dds")
+    )
 
 
 def main() -> int:
@@ -265,7 +314,7 @@ def main() -> int:
                 f = run_rate(rate, seconds, params_file, floor=True, outputs=args.outputs)
                 print(
                     f"{rate:6.0f} Hz floor node : latency p50 {f['p50_ms']:.2f} ms, "
-                    f"p99 {f['p99_ms']:.2f} ms, node CPU {100 * f['cpu_share']:.1f} % of one core, "
+                    f"p99 {f['p99_ms']:.2f} ms, max {f['max_ms']:.1f} ms, node CPU {100 * f['cpu_share']:.1f} % of one core ({threads(f)}), "
                     f"{100 * f['received']:.1f} % of samples out; load {f['load']:.1f}",
                     flush=True,
                 )
@@ -275,7 +324,8 @@ def main() -> int:
             best = rate if keeps_up else best
             print(
                 f"{rate:6.0f} Hz x 6 wheelsets: latency p50 {r['p50_ms']:.2f} ms, "
-                f"p99 {r['p99_ms']:.2f} ms, max {r['max_ms']:.1f} ms, node CPU {100 * r['cpu_share']:.1f} % of one core, "
+                f"p99 {r['p99_ms']:.2f} ms, max {r['max_ms']:.1f} ms "
+                f"(start-up hold {r['startup_ms']:.0f} ms), node CPU {100 * r['cpu_share']:.1f} % of one core ({threads(r)}), "
                 f"{100 * r['received']:.1f} % of samples out{'' if keeps_up else '  (falls behind)'}; "
                 f"publisher CPU {100 * r['publisher_cpu_share']:.0f} %"
                 + (f"; recorded {100 * r['recorded']:.1f} %" if args.recorder else "")

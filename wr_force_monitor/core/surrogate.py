@@ -73,8 +73,7 @@ def _hinge(knot_radius_m: float, times_d: bool) -> BasisFunction:
         return (x + abs(x)) * 0.5
 
     def hinge_d(v: FloatArray, r: FloatArray, d: FloatArray) -> FloatArray:
-        x = 1.0 / r - knot
-        return (x + abs(x)) * 0.5 * d
+        return hinge(v, r, d) * d
 
     return hinge_d if times_d else hinge
 
@@ -96,10 +95,7 @@ def basis_function(name: str) -> BasisFunction | None:
 
 def _scalar_basis(name: str) -> Callable[[float, float, float], float]:
     # the same functions typed for Python floats (they are written to work on both)
-    f = basis_function(name)
-    if f is None:
-        raise ValueError(f"unknown basis term {name!r}; known: {KNOWN_BASIS}")
-    return cast(Callable[[float, float, float], float], f)
+    return cast(Callable[[float, float, float], float], _term(name))
 
 
 def _term(name: str) -> BasisFunction:

@@ -81,7 +81,6 @@ class WheelsetPipeline:
         """The estimator and the onboard track filters for samples ``period_ns`` apart."""
         designed = at_sample_period(self.params, period_ns)
         self.sample_period_ns = period_ns
-        self._period_ns = period_ns
         self.estimator = StreamingEstimator(designed.estimator, self.wheelset_id)
         self._track = OnboardTrackStream(onboard_track_params(designed))
 
@@ -119,7 +118,7 @@ class WheelsetPipeline:
         elif m.stamp_ns <= self._last_stamp_ns:
             # the deflection's clock was reset (input_rules.StampOrder): time goes on one
             # period after the last sample, as replay's continuous_time_ns
-            self._t0_ns += m.stamp_ns - self._last_stamp_ns - self._period_ns
+            self._t0_ns += m.stamp_ns - self._last_stamp_ns - self.sample_period_ns
         self._last_stamp_ns = m.stamp_ns
         t = m.stamp_ns * 1e-9 - self._t0_ns * 1e-9
         f_y = 0.5 * (m.left_force[1] + m.right_force[1])

@@ -299,8 +299,10 @@ class BagWriter:
         packages, verbatim: used when copying a recording, so nothing is re-derived
         and types this machine does not have are copied too.
         """
-        type_name = normalize_type_name(type_name)
         known = self._channels.get(topic)
+        if known is not None and known[1] == type_name:
+            return known[0]  # known under this (normalized) name: the hot path of batches
+        type_name = normalize_type_name(type_name)
         if known is not None:
             if known[1] != type_name:
                 raise BagError(
@@ -443,14 +445,8 @@ class BagWriter:
                 raise BagError(
                     f"write_serialized_batch: {label} = {bad} must be within 0 .. 2^64-1 ns"
                 )
-        channels = self._channels  # a topic known under this type name: no normalization
         ids = np.array(
-            [
-                known[0]
-                if (known := channels.get(t)) is not None and known[1] == ty
-                else self.register_topic(t, ty)
-                for t, ty in zip(topics, type_names, strict=True)
-            ],
+            [self.register_topic(t, ty) for t, ty in zip(topics, type_names, strict=True)],
             dtype=np.uint16,
         )
         channel_ids = ids[index]

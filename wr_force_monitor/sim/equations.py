@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any, Protocol
+from typing import Any, Final, Protocol
 
 import numpy as np
 from numpy.typing import NDArray
@@ -190,6 +190,10 @@ class PathTable:
         return v
 
 
+#: The wheel forces of a contact output (``VehicleEquations.wheel_forces``), in order.
+WHEEL_FORCE_FIELDS: Final = ("Q_left", "Q_right", "Y_left", "Y_right")
+
+
 @dataclass
 class Evaluation:
     """Everything computed at one instant that sensors and truth use."""
@@ -207,6 +211,27 @@ class Evaluation:
     contact: Any  # ContactOutput of the base (unperturbed) wheelsets
     contact_gen: FloatArray  # (nw, 5) F_y, F_z, M_x, M_y, M_z of the contact on each wheelset
     track_gen: FloatArray  # (nw, nt) forces on the track coordinates (nt = 0: rigid track)
+
+
+@dataclass
+class ContactLinearisation:
+    """The contact at a base state and its Jacobians (``VehicleEquations.contact_jacobian``).
+
+    ``base`` and ``Jq``, ``Jv``: the generalised forces (F_y, F_z, M_x, M_y, M_z) on
+    each wheelset and their derivatives with respect to (y, z, roll, spin, yaw);
+    ``wheels`` and ``wheels_Jq``, ``wheels_Jv`` the same for each wheel's force on
+    the rail (Q_left, Q_right, Y_left, Y_right): the generalised forces are sums of
+    the wheels' (F_y = -(Y_left + Y_right), F_z = Q_left + Q_right), so a linear
+    prediction of the wheels adds up to that of F_y and F_z.
+    """
+
+    out: Any  # ContactOutput of the base (unperturbed) wheelsets
+    base: FloatArray  # (nw, 5)
+    Jq: FloatArray  # (nw, 5, 5)
+    Jv: FloatArray  # (nw, 5, 5)
+    wheels: FloatArray  # (nw, 4)
+    wheels_Jq: FloatArray  # (nw, 4, 5)
+    wheels_Jv: FloatArray  # (nw, 4, 5)
 
 
 class VehicleEquations:
@@ -369,6 +394,13 @@ class VehicleEquations:
         m = np.asarray(out.moment_on_wheelset, dtype=float)
         return np.stack([f[:, 1], f[:, 2], m[:, 0], m[:, 1], m[:, 2]], -1)
 
+    @staticmethod
+    def wheel_forces(out: Any) -> FloatArray:
+        """(n, 4) Q_left, Q_right, Y_left, Y_right of each wheelset [N]."""
+        return np.stack(
+            [np.asarray(getattr(out, name), dtype=float) for name in WHEEL_FORCE_FIELDS], -1
+        )
+
     def contact_jacobian(
         self,
         q: FloatArray,
@@ -380,16 +412,16 @@ class VehicleEquations:
         eps_v: float = 1e-4,
         track_q: FloatArray | None = None,
         track_v: FloatArray | None = None,
-    ) -> tuple[Any, FloatArray, FloatArray, FloatArray]:
+    ) -> ContactLinearisation:
         """Contact at the base state and its Jacobians by one batched evaluation.
 
         With a track model the base state is the wheelsets relative to the
         deflected rails; the Jacobians are with respect to those relative
         coordinates (the integrator maps them onto the track coordinates).
 
-        Returns (output of the base copy, generalised base forces (nw, 4),
-        J_q (nw, 5, 5), J_v (nw, 5, 5)): d(F_y, F_z, M_x, M_y, M_z) / d(y, z, roll, spin, yaw)
-        (M_y turns the spin perturbation; the contact does not depend on the spin angle).
+        Jacobians: d(F_y, F_z, M_x, M_y, M_z) / d(y, z, roll, spin, yaw) and the same
+        of the wheels' Q and Y (M_y turns the spin perturbation; the contact does
+        not depend on the spin angle).
         """
         nw = self.nw
         qw, vw = self.relative_to_rails(q[:nw], v[:nw], track_q, track_v)
@@ -423,9 +455,12 @@ class VehicleEquations:
         Vv[iv] += eps_v
         out = self.contact.evaluate(self.contact_input(Q, Vv, speed, kappa, offsets, copies))
         nd = len(vel)
-        g = self.contact_generalised(out).reshape(copies, nw, nd)
+        ng = nd + len(WHEEL_FORCE_FIELDS)
+        g = np.concatenate([self.contact_generalised(out), self.wheel_forces(out)], axis=1).reshape(
+            copies, nw, ng
+        )
         base = g[0]
-        Jq = np.zeros((nw, nd, nd))
+        Jq = np.zeros((nw, ng, nd))
         for k, d in enumerate(pos):
             forward = (g[1 + k] - base) / eps_q
             if sides == 2:
@@ -441,7 +476,15 @@ class VehicleEquations:
                 )
             Jq[:, :, vel.index(d)] = forward
         Jv = np.transpose((g[1 + n_pos :] - base) / eps_v, (1, 2, 0))
-        return _first_copy(out, nw), base, Jq, Jv
+        return ContactLinearisation(
+            out=_first_copy(out, nw),
+            base=base[:, :nd],
+            Jq=Jq[:, :nd],
+            Jv=Jv[:, :nd],
+            wheels=base[:, nd:],
+            wheels_Jq=Jq[:, nd:],
+            wheels_Jv=Jv[:, nd:],
+        )
 
     # -- forces -----------------------------------------------------------------
     def evaluate(
@@ -548,18 +591,66 @@ class VehicleEquations:
 
 def _first_copy(out: Any, n: int) -> Any:
     """A view of a batched contact output restricted to its first ``n`` rows."""
-    return _Sliced(out, n)
+    return contact_rows(out, 0, n)
+
+
+def contact_rows(out: Any, start: int, stop: int) -> Any:
+    """A view of a batched contact output restricted to rows ``start:stop``."""
+    return _Sliced(out, start, stop)
 
 
 class _Sliced:
-    """Attribute proxy: every array attribute of ``out`` cut to its first n rows."""
+    """Attribute proxy: every array attribute of ``out`` cut to rows start:stop."""
 
-    def __init__(self, out: Any, n: int) -> None:
+    def __init__(self, out: Any, start: int, stop: int) -> None:
         self._out = out
-        self._n = n
+        self._start = start
+        self._stop = stop
 
     def __getattr__(self, name: str) -> Any:
         value = getattr(self._out, name)
         if isinstance(value, np.ndarray) and value.ndim >= 1:
-            return value[: self._n]
+            return value[self._start : self._stop]
         return value
+
+
+def contact_mean(pieces: list[tuple[float, Any]]) -> Any:
+    """The contact output a step applied: its pieces' outputs weighted by their share
+    of the step (weights summing to 1, e.g. four sub-steps of 1/4).
+
+    Float arrays are averaged; a boolean array (a patch touching) is true where
+    any piece has it true; integer arrays (patch counts) take the largest. One
+    piece is returned as it is.
+    """
+    if len(pieces) == 1:
+        return pieces[0][1]
+    return _Mean(pieces)
+
+
+class _Mean:
+    """Attribute proxy: each array attribute the weighted mean over the pieces."""
+
+    def __init__(self, pieces: list[tuple[float, Any]]) -> None:
+        self._pieces = pieces
+        self._cache: dict[str, Any] = {}
+
+    def __getattr__(self, name: str) -> Any:
+        if name.startswith("_"):
+            raise AttributeError(name)
+        if name in self._cache:
+            return self._cache[name]
+        values = [getattr(out, name) for _, out in self._pieces]
+        first = values[0]
+        if not isinstance(first, np.ndarray):
+            mean: Any = first
+        elif first.dtype == np.bool_:
+            mean = np.logical_or.reduce(values)
+        elif np.issubdtype(first.dtype, np.integer):
+            mean = np.maximum.reduce(values)
+        else:
+            mean = sum(
+                w * np.asarray(v, dtype=float)
+                for (w, _), v in zip(self._pieces, values, strict=True)
+            )
+        self._cache[name] = mean
+        return mean

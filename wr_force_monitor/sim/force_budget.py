@@ -178,8 +178,8 @@ class StepInputs:
     acc: FloatArray  # (T, nw, 6) accelerations over the step
     gen: FloatArray  # (T, nw, 6) generalised forces the equations gave (incl. contact)
     contact_gen: FloatArray  # (T, nw, 5) contact F_y, F_z, M_x, M_y, M_z on the wheelset
+    wheels: FloatArray  # (T, nw, 4) Q_left, Q_right, Y_left, Y_right: the truth [N]
     patch_q: FloatArray  # (T, nw, 2, 2) Q of each patch [wheel, patch]
-    patch_y: FloatArray  # (T, nw, 2, 2) Y of each patch
     contact_y: FloatArray  # (T, nw, 2, 2) lateral position of each contact point (track)
     deflection: FloatArray  # (T, nw, 2, 3) primary elements, left and right
     deflection_rate: FloatArray  # (T, nw, 2, 3)
@@ -264,9 +264,9 @@ def budget_terms(
         "integrator_step": -step,
     }
     # the contact's own moment split: nominal levers, lateral shift, height
-    q_l = inp.patch_q[:, :, 0, :].sum(-1)
-    q_r = inp.patch_q[:, :, 1, :].sum(-1)
-    h_true = inp.patch_y.sum((-1, -2))
+    q_l = inp.wheels[..., 0]
+    q_r = inp.wheels[..., 1]
+    h_true = inp.wheels[..., 2] + inp.wheels[..., 3]
     rho_y = inp.contact_y - inp.q[..., 1][:, :, None, None]
     lever = (rho_y * inp.patch_q).sum((-1, -2))
     shift = lever - 0.5 * lc * (q_l - q_r)
@@ -329,6 +329,7 @@ class StepRecorder:
     def __init__(self, sim: Simulation) -> None:
         self.nw = sim.asm.n_wheelsets
         self.prim = sim.asm.primary_elements
+        self.integrator = sim.integrator
         self._rows: list[FloatArray] = []
         nw = self.nw
         self._layout: tuple[tuple[str, tuple[int, ...]], ...] = (
@@ -337,8 +338,8 @@ class StepRecorder:
             ("acc", (nw, 6)),
             ("gen", (nw, 6)),
             ("contact_gen", (nw, 5)),
+            ("wheels", (nw, 4)),
             ("patch_q", (nw, 2, 2)),
-            ("patch_y", (nw, 2, 2)),
             ("contact_y", (nw, 2, 2)),
             ("deflection", (nw, 2, 3)),
             ("deflection_rate", (nw, 2, 3)),
@@ -349,17 +350,27 @@ class StepRecorder:
 
     def __call__(self, st: State, ev: Evaluation, acc: FloatArray, speed: float) -> None:
         nw = self.nw
-        c = ev.contact
+        # the contact force the step applied (the truth), in place of the start's
+        integ = self.integrator
+        c, wheels, contact_gen = (
+            integ.last_applied,
+            integ.last_applied_wheels,
+            integ.last_applied_gen,
+        )
+        if c is None or wheels is None or contact_gen is None:  # pragma: no cover - every step
+            raise SimError("force budget: the integrator recorded no applied contact")
+        gen = ev.gen[:nw].copy()
+        gen[:, 1:6] += contact_gen - ev.contact_gen
         self._rows.append(
             np.concatenate(
                 [
                     st.q[:nw].ravel(),
                     st.v[:nw].ravel(),
                     acc[:nw].ravel(),
-                    ev.gen[:nw].ravel(),
-                    np.ravel(ev.contact_gen),
+                    gen.ravel(),
+                    np.ravel(contact_gen),
+                    wheels.ravel(),
                     (np.asarray(c.Q_normal_part) + np.asarray(c.Q_creep_part)).ravel(),
-                    (np.asarray(c.Y_normal_part) + np.asarray(c.Y_creep_part)).ravel(),
                     np.ravel(c.contact_y),
                     ev.deflection[self.prim].ravel(),
                     ev.deflection_rate[self.prim].ravel(),

@@ -10,8 +10,20 @@ perturbed copies in the same call: four positions, five rates) and the update so
 
     (M - dt J_v - dt^2 J_q) dv = dt (F(q, v) + dt J_q v)
 
-(linearly implicit Euler). Steady states are exact regardless of the
-Jacobian; the step is limited by the suspension, not by the contact.
+(linearly implicit Euler). The contact is implicit in time too: F and the
+Jacobians are evaluated with the wheelsets at their start state on the rails
+of the end of the step (curvature, irregularities, speed at t + dt), so the
+rails' motion under the wheels over the step enters F exactly, not through a
+linearised drift. (An earlier version evaluated them on the start's rails and
+added J_q times the rails' drift, projected on y, z and roll; the projection
+left the force the update applied 0.8-1.4 kN rms away from the contact force
+recorded as the truth on irregular track: docs/reference-model.md, 'Force
+budget'.) Steady states are exact regardless of the Jacobian; the step is
+limited by the suspension, not by the contact.
+
+The truth of a step is the contact output at its end state (``last_applied``):
+what the update applied, up to the linearisation's miss (at most
+``SUBSTEP_FORCE_TOLERANCE_N``, else the step is sub-stepped).
 
 With a track model (``sim.track_structure``) the rail and sleeper bodies
 under each wheelset join that wheelset's implicit block: the contact sees
@@ -26,13 +38,19 @@ implicit too.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from wr_force_monitor.errors import WrForceMonitorError
-from wr_force_monitor.sim.equations import Evaluation, VehicleEquations
-from wr_force_monitor.sim.irregularities import RailOffsets
+from wr_force_monitor.sim.equations import (
+    ContactLinearisation,
+    Evaluation,
+    VehicleEquations,
+    contact_mean,
+    contact_rows,
+)
 
 FloatArray = NDArray[np.float64]
 
@@ -58,6 +76,16 @@ class ContactTableExitError(SimulationDivergedError):
         self.wheelset = wheelset
 
 
+@dataclass(frozen=True)
+class _Piece:
+    """What one piece of a step (the step, or a sub-step) applied, with its share of it."""
+
+    weight: float
+    end: Any  # contact output at the piece's end state
+    wheels: FloatArray  # (nw, 4) Q_left, Q_right, Y_left, Y_right of the update [N]
+    gen: FloatArray  # (nw, 5) F_y, F_z, M_x, M_y, M_z of the update [N, N m]
+
+
 @dataclass
 class State:
     t: float
@@ -78,9 +106,7 @@ class SemiImplicitEuler:
         self.dt = dt
         self.jacobian_interval = max(1, jacobian_interval)
         self._count = 0
-        self._Jq: FloatArray | None = None
-        self._Jv: FloatArray | None = None
-        self._half_spacing = float(getattr(eq.contact, "contact_half_spacing_m", 0.75))
+        self._lin: ContactLinearisation | None = None
         asm = eq.asm
         self.inv_mass = asm.dof_mask / asm.mass6
         dofs = list(VehicleEquations.WHEELSET_DOFS)
@@ -99,34 +125,67 @@ class SemiImplicitEuler:
         self._C = np.zeros((0, 0)) if td is None else td.damping
         self.last: Evaluation | None = None
         self.last_acc: FloatArray | None = None
+        #: what the last step applied (see :meth:`step`): the contact output at its end,
+        #: the wheels' forces (nw, 4: Q_left, Q_right, Y_left, Y_right) and the
+        #: generalised contact forces (nw, 5) of the update
+        self.last_applied: Any = None
+        self.last_applied_wheels: FloatArray | None = None
+        self.last_applied_gen: FloatArray | None = None
         #: steps (and sub-steps) redone in SUBSTEPS parts so far
         self.substepped = 0
 
     def step(self, st: State, speed: float, speed_next: float) -> State:
-        new, ev = self._advance(st, speed, speed_next, self.dt, 0)
+        """Advance one step; ``last`` is the evaluation at its start, ``last_acc`` the
+        accelerations over it, ``last_applied*`` the contact force it applied.
+
+        The contact is implicit: the velocity update takes the contact force at
+        the end of the step, linearised about the start state, so the force that
+        accelerated the wheelsets is neither the contact output at the start nor
+        the one at the end (on irregular track each is 0.2-1.5 kN rms away from
+        it). ``last_applied_gen`` is that force exactly (F_y, F_z, M_x, M_y, M_z:
+        M a minus every other force), ``last_applied_wheels`` the same linear
+        prediction of each wheel's Q and Y (they add up to F_y and F_z), with
+        sub-steps the mean over them weighted by their share of the step; the
+        truth of the step. ``last_applied`` is the contact output at the end of
+        the step (sub-steps: their mean), for the contact's details (patches,
+        angles, contact points), within ``SUBSTEP_FORCE_TOLERANCE_N`` of it.
+        """
+        new, ev, pieces = self._advance(st, speed, speed_next, self.dt, 0)
         self.last = ev
         self.last_acc = (new.v - st.v) / self.dt
+        self.last_applied = contact_mean([(p.weight, p.end) for p in pieces])
+        self.last_applied_wheels = sum((p.weight * p.wheels for p in pieces), np.zeros(1))
+        self.last_applied_gen = sum((p.weight * p.gen for p in pieces), np.zeros(1))
         return new
 
     def _advance(
         self, st: State, speed: float, speed_next: float, dt: float, depth: int
-    ) -> tuple[State, Evaluation]:
-        """One linearly implicit step of length dt (sub-stepped where the linearisation fails)."""
+    ) -> tuple[State, Evaluation, list[_Piece]]:
+        """One linearly implicit step of length dt (sub-stepped where the linearisation fails).
+
+        Returns the end state, the evaluation at the start and what each piece of the step
+        applied (one piece unless sub-stepped).
+        """
         eq, nw, nt = self.eq, self.eq.nw, self.eq.nt
-        kappa_w, chain_w = self._wheelset_track(st.s_ref)
-        offsets = eq.rail_offsets(chain_w)
+        # the contact is implicit in time as well: its base is the wheelsets' start state
+        # on the rails (curvature, irregularities, speed) of the end of the step
+        s_end = st.s_ref + 0.5 * dt * (speed + speed_next)
+        kappa_e, chain_e = self._wheelset_track(s_end)
+        offsets_e = eq.rail_offsets(chain_e)
         tq = np.zeros((nw, nt)) if st.track_q is None else st.track_q
         tv = np.zeros((nw, nt)) if st.track_v is None else st.track_v
-        Jq, Jv = self._Jq, self._Jv
-        if Jq is None or Jv is None or depth > 0 or self._count % self.jacobian_interval == 0:
-            out, base, Jq, Jv = eq.contact_jacobian(
-                st.q, st.v, speed, kappa_w, offsets, track_q=tq, track_v=tv
+        lin = self._lin
+        if lin is None or depth > 0 or self._count % self.jacobian_interval == 0:
+            lin = eq.contact_jacobian(
+                st.q, st.v, speed_next, kappa_e, offsets_e, track_q=tq, track_v=tv
             )
-            self._Jq, self._Jv = Jq, Jv
+            self._lin = lin
+            out, base, wheels = lin.out, lin.base, lin.wheels
         else:
             qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], tq, tv)
-            out = eq.contact.evaluate(eq.contact_input(qr, vr, speed, kappa_w, offsets, 1))
-            base = eq.contact_generalised(out)
+            out = eq.contact.evaluate(eq.contact_input(qr, vr, speed_next, kappa_e, offsets_e, 1))
+            base, wheels = eq.contact_generalised(out), eq.wheel_forces(out)
+        Jq, Jv = lin.Jq, lin.Jv
         if depth == 0:
             self._count += 1
         outside = getattr(out, "outside_table", None)
@@ -146,22 +205,32 @@ class SemiImplicitEuler:
         A = self._M - dt * Av - dt * dt * Aq
         vb = np.concatenate([st.v[:nw, w], tv], axis=1)
         fb = np.concatenate([ev.gen[:nw, w], ev.track_gen], axis=1)
-        # the contact depends on the wheelset's position relative to the rails: the
-        # rails' own motion over the step enters the linearised end-of-step force like
-        # the wheelset's (without it the lag of one step acts as a damper
-        # k_contact * dt ~ 3 MN s/m between wheel and rail whenever the rails move,
-        # e.g. on a dip or a ramp); with a track model its reaction on the rail bodies too
-        drift = self._rail_drift(chain_w, 0.5 * dt * (speed + speed_next), offsets)
-        shift = (Jq @ drift[:, :, None])[:, :, 0]
-        if nt:
-            shift = np.concatenate([shift, shift @ self._S], axis=1)
-        rhs = dt * (fb + dt * (Aq @ vb[:, :, None])[:, :, 0] - shift)
+        rhs = dt * (fb + dt * (Aq @ vb[:, :, None])[:, :, 0])
         vb_new = vb + np.linalg.solve(A, rhs[:, :, None])[:, :, 0]
         v_new[:nw, w] = vb_new[:, :5]
         v_new *= self.eq.asm.dof_mask
         q_new = st.q + dt * v_new
         tv_new = vb_new[:, 5:]
         tq_new = tq + dt * tv_new
+        # the contact force this update applied: the linear prediction at the end of the
+        # step, in the wheelsets' coordinates relative to the rail bodies
+        rel_q = dt * v_new[:nw, w]
+        rel_v = v_new[:nw, w] - st.v[:nw, w]
+        if nt:
+            rel_q = rel_q + dt * (tv_new @ self._S.T)
+            rel_v = rel_v + (tv_new - tv) @ self._S.T
+        gen_applied = base + (Jq @ rel_q[:, :, None] + Jv @ rel_v[:, :, None])[:, :, 0]
+        wheels_applied = (
+            wheels
+            + (lin.wheels_Jq @ rel_q[:, :, None] + lin.wheels_Jv @ rel_v[:, :, None])[:, :, 0]
+        )
+        # with a track model the position Jacobians are limited entry by entry (minmod,
+        # equations.contact_jacobian), so the wheels' prediction can miss F_y, F_z by up
+        # to a few hundred N at a jump of the contact; the gap is shared by the two
+        # wheels, keeping H = -F_y and Q_left + Q_right = F_z of the update exact
+        gap_y = -gen_applied[:, 0] - wheels_applied[:, 2] - wheels_applied[:, 3]
+        gap_z = gen_applied[:, 1] - wheels_applied[:, 0] - wheels_applied[:, 1]
+        wheels_applied += 0.5 * np.stack([gap_z, gap_z, gap_y, gap_y], -1)
         if not np.isfinite(q_new.sum() + v_new.sum() + tq_new.sum()):
             raise SimulationDivergedError(
                 f"the simulation diverged at t = {st.t:.4f} s (chainage {st.s_ref:.2f} m); "
@@ -169,24 +238,39 @@ class SemiImplicitEuler:
             )
         new = State(
             t=st.t + dt,
-            s_ref=st.s_ref + 0.5 * dt * (speed + speed_next),
+            s_ref=s_end,
             q=q_new,
             v=v_new,
             track_q=tq_new if nt else None,
             track_v=tv_new if nt else None,
         )
-        held = depth >= MAX_SUBSTEP_DEPTH or self._linearisation_held(st, new, speed_next, Jq, Jv)
-        if not held:
-            self.substepped += 1
-            sub = st
-            n = SUBSTEPS
-            for k in range(n):
-                v_a = speed + (speed_next - speed) * k / n
-                v_b = speed + (speed_next - speed) * (k + 1) / n
-                sub, _ = self._advance(sub, v_a, v_b, dt / n, depth + 1)
-            self._Jq = None  # the next step takes a fresh Jacobian
-            new = State(new.t, new.s_ref, sub.q, sub.v, sub.track_q, sub.track_v)
-        return new, ev
+        if depth >= MAX_SUBSTEP_DEPTH:
+            end = self._contact_at(new, speed_next)
+            return new, ev, [_Piece(1.0, end, wheels_applied, gen_applied)]
+        held, end = self._linearisation_held(st, new, speed_next, Jq, Jv)
+        if held:
+            return new, ev, [_Piece(1.0, end, wheels_applied, gen_applied)]
+        self.substepped += 1
+        sub = st
+        n = SUBSTEPS
+        pieces: list[_Piece] = []
+        for k in range(n):
+            v_a = speed + (speed_next - speed) * k / n
+            v_b = speed + (speed_next - speed) * (k + 1) / n
+            sub, _, parts = self._advance(sub, v_a, v_b, dt / n, depth + 1)
+            pieces += [_Piece(p.weight / n, p.end, p.wheels, p.gen) for p in parts]
+        self._lin = None  # the next step takes a fresh Jacobian
+        new = State(new.t, new.s_ref, sub.q, sub.v, sub.track_q, sub.track_v)
+        return new, ev, pieces
+
+    def _contact_at(self, st: State, speed: float) -> Any:
+        """The contact output of the wheelsets in state ``st`` at ``speed``."""
+        eq, nw = self.eq, self.eq.nw
+        kappa, chain = self._wheelset_track(st.s_ref)
+        qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], st.track_q, st.track_v)
+        return eq.contact.evaluate(
+            eq.contact_input(qr, vr, speed, kappa, eq.rail_offsets(chain), 1)
+        )
 
     def _linearisation_held(
         self,
@@ -195,8 +279,9 @@ class SemiImplicitEuler:
         speed_next: float,
         Jq: FloatArray,
         Jv: FloatArray,
-    ) -> bool:
-        """Whether the contact force at the end of the step is the linearisation's prediction.
+    ) -> tuple[bool, Any]:
+        """Whether the contact force at the end of the step is the linearisation's prediction,
+        and the contact output at the end of the step.
 
         A patch closing (or a large contact-point jump) inside the step breaks it: the
         light rail bodies of the track model, and on rigid track the wheelset itself,
@@ -224,27 +309,8 @@ class SemiImplicitEuler:
         miss = np.abs(g[nw:, :2] - predicted[:, :2])
         patches = np.asarray(out.in_contact).reshape(2, nw, -1)
         closed = patches[1] & ~patches[0]  # a patch that was open at the start of the step
-        return not (np.any(closed) or np.max(miss) > SUBSTEP_FORCE_TOLERANCE_N)
-
-    def _rail_drift(self, chain_w: FloatArray, ds: float, offsets: RailOffsets) -> FloatArray:
-        """(nw, 5) change of the rails' position over a step of ds [m], as the contact sees it.
-
-        In the wheelset's contact coordinates (y, z, roll, spin, yaw): the mean
-        lateral and vertical rail offsets and the roll of the rail pair,
-        (dz_left - dz_right) / (2 * contact half spacing); the gauge change (rails
-        apart) has no such coordinate and is left to the next step.
-        """
-        eq = self.eq
-        drift = np.zeros((eq.nw, 5))
-        if eq.irr is None:
-            return drift
-        end = eq.rail_offsets(chain_w + ds)
-        drift[:, 0] = 0.5 * (end.left_dy + end.right_dy - offsets.left_dy - offsets.right_dy)
-        dl = end.left_dz - offsets.left_dz
-        dr = end.right_dz - offsets.right_dz
-        drift[:, 1] = 0.5 * (dl + dr)
-        drift[:, 2] = (dl - dr) / (2.0 * self._half_spacing)
-        return drift
+        held = not (np.any(closed) or np.max(miss) > SUBSTEP_FORCE_TOLERANCE_N)
+        return held, contact_rows(out, nw, 2 * nw)
 
     def _block_jacobians(self, Jq: FloatArray, Jv: FloatArray) -> tuple[FloatArray, FloatArray]:
         """Per wheelset (nw, 5 + nt, 5 + nt): d(forces)/d(q), d(forces)/d(v) of the implicit block.

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from wr_force_monitor.sim.bodies import Assembly, build_assembly
 from wr_force_monitor.sim.contact_geometry import FLANGE
-from wr_force_monitor.sim.equations import Evaluation, VehicleEquations
+from wr_force_monitor.sim.equations import WHEEL_FORCE_FIELDS, Evaluation, VehicleEquations
 from wr_force_monitor.sim.integrator import ContactTableExitError, SemiImplicitEuler, State
 from wr_force_monitor.sim.irregularities import Irregularities
 from wr_force_monitor.sim.scenario import ContactOverrides, Scenario
@@ -140,9 +140,9 @@ def choose_step(
     kappa = np.zeros(eq.nw)
     offsets = eq.rail_offsets(np.zeros(eq.nw))
     tv = None if track_q is None else np.zeros_like(track_q)
-    _, _, Jq, _ = eq.contact_jacobian(
+    Jq = eq.contact_jacobian(
         q0, np.zeros_like(q0), speed, kappa, offsets, track_q=track_q, track_v=tv
-    )
+    ).Jq
     k_zz = float(np.max(-Jq[:, 1, 1]))
     m_w = float(eq.asm.mass6[0, 0])
     omega = np.sqrt(max(k_zz, 1.0) / m_w)
@@ -333,6 +333,11 @@ def run_blocks(
             if on_step is not None:
                 on_step(st, ev, acc, v_now)
             c = ev.contact
+            # the truth: the wheel forces the step applied, the contact's details at its end
+            applied = integ.last_applied
+            wheels = integ.last_applied_wheels
+            if wheels is None:  # pragma: no cover - set by every step
+                raise RuntimeError("integrator recorded no applied contact force")
             buf.buf[j] = np.concatenate(
                 [
                     st.q.ravel(),
@@ -345,7 +350,12 @@ def run_blocks(
                     ev.deflection[prim].ravel(),
                     ev.deflection_rate[prim].ravel(),
                     (v_now, (v_next - v_now) / dt),
-                    *[np.ravel(getattr(c, n)) for n in contact_names],
+                    *[
+                        wheels[:, WHEEL_FORCE_FIELDS.index(n)]
+                        if n in WHEEL_FORCE_FIELDS
+                        else np.ravel(getattr(applied, n))
+                        for n in contact_names
+                    ],
                 ]
             )
             if climbed is not None:

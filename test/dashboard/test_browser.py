@@ -157,9 +157,24 @@ def test_live_page_shows_a_raised_and_cleared_alarm_and_reconnects_after_a_node_
         # page drew depends on how fast it could redraw, always the latest)
         assert errors[0]["message"] in sent, (errors, sent)
         assert all(e["message"] in sent for e in errors)
-        # numbers: the last safety vector the node published, as the page shows it
+        # numbers: the last safety vector the node published, as the page shows it (the
+        # page and the collector are two subscribers: wait until both hold the last one)
+        fields = ("yq_mean_L", "yq_mean_R", "yq_L", "dq_q_mean_R")
+
+        def page_agrees() -> bool:
+            last = last_values(out, "ws1")
+            want = [f"{last[f]:.2f}" for f in fields] + [f"{abs(last['H_mean']) / 1000:.1f}"]
+            got = [shown(browser, "ws1", f) for f in fields] + [shown(browser, "ws1", "H_mean_kN")]
+            return got == want
+
+        wait_page(
+            browser,
+            page_agrees,
+            20.0,
+            "the page showing the node's last safety vector",
+        )
         v = last_values(out, "ws1")
-        for f in ("yq_mean_L", "yq_mean_R", "yq_L", "dq_q_mean_R"):
+        for f in fields:
             assert shown(browser, "ws1", f) == f"{v[f]:.2f}", f
         assert shown(browser, "ws1", "H_mean_kN") == f"{abs(v['H_mean']) / 1000:.1f}"
         schematic_q = browser.execute_script(

@@ -51,10 +51,12 @@ The terms (``TERMS``; ``ONBOARD`` marks those the onboard balance keeps):
 * contact_shift: S above;
 * rolling_radius: R_h above;
 * applied_load: constant applied forces (the free-wheelset set-up only);
-* integrator_step: M a - G, the contact force's change within the step of the
-  linearly implicit integrator (sim/integrator.py). The accelerations (and
-  the accelerometers) are those of the whole step, the recorded contact force
-  that at its start; a numerical term, not physics.
+* integrator_step: M a - G, what is left between the accelerations of the
+  step and its forces. The contact force here and in the truth is the force
+  the linearly implicit update applied (``SemiImplicitEuler.last_applied_*``),
+  so the term is rounding (below 1 N rms on irregular track); it was 0.8-1.4
+  kN rms on H and Q there while the truth was the contact output at the
+  start of the step. A numerical term, not physics.
 
 Everything comes from the model's own states (deflections and their rates of
 the primary elements, accelerations, track geometry, the contact output);

@@ -244,6 +244,14 @@ def test_budget_closes_on_a_short_run_through_a_tight_curve() -> None:
     lead = terms[:, 0]
     shift = lead[:, TERMS.index("contact_shift"), 1]
     assert np.max(np.abs(shift)) > 100.0
+    # the truth is the contact force each step applied: the accelerations and the forces
+    # agree but for the sub-steps' own spring forces (3-15 N rms, 112 N at most, here);
+    # with the contact output at the start of the step as the truth (966b7b5) this term
+    # was 106-2566 N rms (16 kN at most) on this run
+    step = terms[:, :, TERMS.index("integrator_step"), :]
+    rms = np.sqrt(np.mean(step**2, axis=0))
+    assert np.all(rms < 50.0), rms
+    assert np.max(np.abs(step)) < 500.0
 
 
 def test_constants_refuse_an_assembly_the_budget_does_not_know() -> None:

@@ -297,10 +297,19 @@ class ChunkedMcapWriter:
     ) -> None:
         """Append complete Message records (:func:`message_records`) that lie back to back
         in ``buffer``, in that order; ``record_sizes``, ``channel_ids`` and ``log_times`` are
-        theirs, one per record (their sizes add up to the buffer's length)."""
+        theirs, one per record (their sizes add up to the buffer's length).
+
+        The chunks finished here are compressed straight from views of ``buffer``; the
+        records left in the open chunk are copied, so the caller may reuse ``buffer``
+        once this returns (``write_blocks`` does: a fresh buffer per step cost the
+        kernel's zeroing of its pages, about a sixth of replay's writing).
+        """
         self._pack_pending()
-        view = memoryview(buffer)  # the chunks keep views: the buffer must not change
+        view = memoryview(buffer)
         self._add_pieces(lambda j0, j1, b0, b1: view[b0:b1], record_sizes, channel_ids, log_times)
+        pieces = self._chunk.pieces
+        if pieces and isinstance(pieces[-1], memoryview) and pieces[-1].obj is view.obj:
+            pieces[-1] = bytes(pieces[-1])  # at most one piece of this call stays open
 
     def _add(
         self,

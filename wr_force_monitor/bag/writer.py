@@ -520,6 +520,7 @@ class BagWriter:
             else np.fromiter(map(len, b.datas), dtype=np.int64, count=len(b))
             for b in blocks
         ]
+        spare = np.empty(0, dtype=np.uint8)
         for j0 in range(0, n, BLOCK_STEP_MESSAGES):
             step = order[j0 : j0 + BLOCK_STEP_MESSAGES]
             sizes = np.empty(len(step), dtype=np.int64)
@@ -531,7 +532,10 @@ class BagWriter:
                 channel_ids[at] = ids[k]
                 log_times[at] = blocks[k].log_time_ns[done[k] : done[k] + len(at)]
             starts = np.cumsum(sizes) - sizes  # of each record in the step's buffer
-            buffer = np.empty(int(sizes.sum()), dtype=np.uint8)
+            need = int(sizes.sum())
+            if spare.shape[0] < need:  # one buffer for every step (its pages mapped once)
+                spare = np.empty(need, dtype=np.uint8)
+            buffer = spare[:need]  # every byte of it is written below
             for k, at in where:
                 b, r0 = blocks[k], done[k]
                 r1 = done[k] = r0 + len(at)

@@ -237,3 +237,34 @@ def test_corrupt_message_data_names_topic() -> None:
         ),
     ):
         list(reader.messages())
+
+
+def test_zstd_chunks_carry_a_content_checksum_that_the_readers_verify(tmp_path: Path) -> None:
+    """zstd chunks: CRC32 field 0 ("no CRC validation", MCAP spec), zstd's xxh64 of the
+    records in the frame instead; a damaged checksum is refused when decompressed."""
+    from mcap.data_stream import ReadDataStream
+    from mcap.records import Chunk
+
+    from wr_force_monitor.bag.series import read_bag_series
+
+    path = tmp_path / "run.mcap"
+    _write(path, "zstd")
+    data = bytearray(path.read_bytes())
+    summary = make_reader(io.BytesIO(bytes(data))).get_summary()
+    assert summary is not None
+    first = summary.chunk_indexes[0]
+    for index in summary.chunk_indexes:
+        stream = ReadDataStream(io.BytesIO(bytes(data[index.chunk_start_offset + 9 :])))
+        chunk = Chunk.read(stream)
+        assert chunk.uncompressed_crc == 0
+        descriptor = chunk.data[4]  # after the 4-byte frame magic
+        assert descriptor & 0b100, "zstd frame without its content checksum flag"
+    # the frame's last 4 bytes are the checksum; the chunk's records end where the index says
+    end = first.chunk_start_offset + first.chunk_length
+    data[end - 1] ^= 0xFF
+    damaged = tmp_path / "damaged.mcap"
+    damaged.write_bytes(bytes(data))
+    with pytest.raises(BagError, match="zstd chunk cannot be decompressed"):
+        read_bag_series(damaged, ["/speed"])
+    with open(damaged, "rb") as f, pytest.raises(Exception, match=r"(?i)checksum"):
+        list(make_reader(f).iter_messages())

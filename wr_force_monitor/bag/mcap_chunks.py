@@ -105,6 +105,14 @@ def _no_compression(data: bytes | memoryview) -> bytes | memoryview:
 #: level 1 0.49 GB/s (6.56), -1 0.65 (6.46), -3 0.76 (6.26), -4 0.85 (5.59): -3 is 1.55x
 #: level 1 for files 4.8 % larger; below -3 the ratio drops faster than the time.
 ZSTD_LEVEL: Final = -3
+#: zstd chunks carry zstd's own content checksum (xxh64 of the uncompressed records, computed
+#: inside the compression pass and verified by every zstd decoder when it decompresses) and
+#: 0 as the Chunk record's CRC32, which the MCAP spec defines as "no CRC validation". The
+#: CRC32 was a second pass over the 3.2 GB of records of an hour of replay output (zlib,
+#: about 3 GB/s here: 1.1 s per hour); the checksum costs no measurable time (zstd -3 on
+#: 544 MB of replay chunks: 0.561 s without, 0.556 s with, CPU time, load average 5.9).
+#: lz4 and uncompressed chunks keep the CRC32 (lz4.frame's checksum is off by default).
+ZSTD_CONTENT_CHECKSUM: Final = True
 
 
 def _compressor(compression: str) -> tuple[str, Callable[[bytes | memoryview], bytes | memoryview]]:
@@ -112,7 +120,10 @@ def _compressor(compression: str) -> tuple[str, Callable[[bytes | memoryview], b
     if compression == "zstd":
         import zstandard
 
-        return "zstd", zstandard.ZstdCompressor(level=ZSTD_LEVEL).compress
+        compressor = zstandard.ZstdCompressor(
+            level=ZSTD_LEVEL, write_checksum=ZSTD_CONTENT_CHECKSUM
+        )
+        return "zstd", compressor.compress
     if compression == "lz4":
         import lz4.frame
 
@@ -388,7 +399,7 @@ class ChunkedMcapWriter:
                 start_time,
                 end_time,
                 len(records),
-                zlib.crc32(records),
+                0 if self._compression == "zstd" and ZSTD_CONTENT_CHECKSUM else zlib.crc32(records),
                 len(compression),
             )
             + compression

@@ -79,10 +79,12 @@ class _Case:
                 dest: npt.NDArray[np.int64],
                 start: int,
                 stop: int,
+                head: npt.NDArray[np.uint8],
                 layout: FixedLayout = layout,
                 values: npt.NDArray[np.float64] = values,
             ) -> None:
-                layout.scatter_into(buffer, dest, self.stamps[start:stop], values[start:stop])
+                stamps = self.stamps[start:stop]
+                layout.scatter_into(buffer, dest, stamps, values[start:stop], head)
 
             out.append(
                 MessageBlock(

@@ -171,15 +171,21 @@ def test_scatter_into_puts_the_bytes_of_encode_into(data: st.DataObject) -> None
         ),
         dtype=np.float64,
     ).reshape(n, layout.value_count)
-    gaps = data.draw(st.lists(st.integers(layout.size, layout.size + 40), min_size=n, max_size=n))
-    dest = (data.draw(st.integers(0, 9)) + np.cumsum([0, *gaps[:-1]])).astype(np.int64)[:n]
+    h = data.draw(st.sampled_from([0, 1, 31]))  # bytes of a head before each message
+    head = np.array(
+        data.draw(st.lists(st.integers(0, 255), min_size=n * h, max_size=n * h)), dtype=np.uint8
+    ).reshape(n, h)
+    size_h = layout.size + h
+    gaps = data.draw(st.lists(st.integers(size_h, size_h + 40), min_size=n, max_size=n))
+    dest = (h + data.draw(st.integers(0, 9)) + np.cumsum([0, *gaps[:-1]])).astype(np.int64)[:n]
     size = (int(dest[-1]) if n else 0) + layout.size + data.draw(st.integers(0, 9))
     got = np.full(size, 0xA5, dtype=np.uint8)
     want = got.copy()
     rows = layout.rows(stamps, values)
     for i in range(n):
+        want[dest[i] - h : dest[i]] = head[i]
         want[dest[i] : dest[i] + layout.size] = rows[i]
-    layout.scatter_into(got, dest, stamps, values)
+    layout.scatter_into(got, dest, stamps, values, head if h else None)
     np.testing.assert_array_equal(got, want)
 
 
@@ -193,3 +199,8 @@ def test_scatter_into_refuses_bad_destinations() -> None:
         layout.scatter_into(buffer, np.array([0, layout.size - 1]), stamps, values)
     with pytest.raises(ValueError, match="1 destinations for 2 messages"):
         layout.scatter_into(buffer, np.array([0]), stamps, values)
+    head = np.zeros((2, 31), dtype=np.uint8)
+    with pytest.raises(ValueError, match="outside the buffer"):
+        layout.scatter_into(buffer, np.array([30, 2 * layout.size]), stamps, values, head)
+    with pytest.raises(ValueError, match=r"closer than the size .* head 31"):
+        layout.scatter_into(buffer, np.array([31, 31 + layout.size]), stamps, values, head)

@@ -67,8 +67,10 @@ class MessageBlock:
     CDR bytes of messages ``start .. stop - 1`` into the rows of ``out`` (shape
     ``(stop - start, size)``; e.g. :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.encode_into`),
     or ``datas`` holds each message's bytes (``size`` 0, ``fill`` None). With ``size``
-    and ``fill``, ``place(buffer, dest, start, stop)`` may write the same bytes straight
-    to ``buffer[dest[i] : dest[i] + size]`` for message ``start + i`` (e.g.
+    and ``fill``, ``place(buffer, dest, start, stop, head)`` may write the same bytes
+    straight to ``buffer[dest[i] : dest[i] + size]`` for message ``start + i``, and row
+    ``i`` of ``head`` (its Message record header, ``(stop - start, h)`` bytes) right
+    before them, at ``dest[i] - h`` (e.g.
     :meth:`~wr_force_monitor.cdr.fixed_layout.FixedLayout.scatter_into`): the writer
     then uses it, with no rows in between.
     """
@@ -80,7 +82,12 @@ class MessageBlock:
     size: int = 0
     fill: Callable[[npt.NDArray[np.uint8], int, int], None] | None = None
     datas: Sequence[bytes] = ()
-    place: Callable[[npt.NDArray[np.uint8], npt.NDArray[np.int64], int, int], None] | None = None
+    place: (
+        Callable[
+            [npt.NDArray[np.uint8], npt.NDArray[np.int64], int, int, npt.NDArray[np.uint8]], None
+        ]
+        | None
+    ) = None
 
     def __len__(self) -> int:
         return len(self.log_time_ns)
@@ -161,11 +168,11 @@ def _place(
             view[at : at + h] = raw[i * h : (i + 1) * h]
             view[at + h : at + h + len(d)] = d
         return
-    if b.place is not None:  # the records' headers, then the messages, put in place
+    if b.place is not None:  # the records' headers and the messages, put in place
         seq = np.arange(first_sequence, first_sequence + (r1 - r0), dtype=np.uint32)
         headers = message_headers(channel_id, seq, log, pub, b.size)
-        scatter_rows(buffer, dest, headers.view(np.uint8).reshape(r1 - r0, MESSAGE_HEADER_SIZE))
-        b.place(buffer, dest + MESSAGE_HEADER_SIZE, r0, r1)
+        head = headers.view(np.uint8).reshape(r1 - r0, MESSAGE_HEADER_SIZE)
+        b.place(buffer, dest + MESSAGE_HEADER_SIZE, r0, r1, head)
         return
     rows = message_records(
         channel_id, first_sequence, log, pub, b.size, lambda out: fill(out, r0, r1)

@@ -144,24 +144,39 @@ class FixedLayout:
         dest: npt.NDArray[np.int64],
         stamp_ns: npt.NDArray[np.int64],
         values: npt.NDArray[np.float64],
+        head: npt.NDArray[np.uint8] | None = None,
     ) -> None:
         """Write message ``i`` at ``buffer[dest[i] : dest[i] + size]`` (``dest`` ascending, the
         messages not overlapping, inside the buffer): the bytes of :meth:`encode_into`, put
-        in place run by run (each run one numpy assignment of items of its width over
-        the buffer), with no ``(n, size)`` array in between."""
+        in place segment by segment (each one numpy assignment of items of its width over
+        the buffer), with no ``(n, size)`` array in between. ``head`` (``(n, h)`` bytes, e.g.
+        the MCAP record headers) goes right before each message, at ``dest[i] - h``.
+
+        A template piece of more than :data:`BROADCAST_MIN_BYTES` is put on its own (the
+        same item in every message); the shorter pieces, the stamp, the values and
+        ``head`` next to each other are first joined into rows and put as one segment:
+        every assignment of items costs a copy call per message, whatever its width.
+        """
         n = int(stamp_ns.shape[0])
-        if dest.shape != (n,):
+        h = 0 if head is None else int(head.shape[1])
+        if dest.shape != (n,) or (head is not None and head.shape[0] != n):
             raise ValueError(f"{self.type_name}: {dest.shape[0]} destinations for {n} messages")
         if n == 0:
             return
-        if int(dest[0]) < 0 or int(dest[-1]) + self.size > buffer.shape[0]:
+        if int(dest[0]) - h < 0 or int(dest[-1]) + self.size > buffer.shape[0]:
             raise ValueError(
-                f"{self.type_name}: messages at {int(dest[0])} .. {int(dest[-1]) + self.size} "
+                f"{self.type_name}: messages at {int(dest[0]) - h} .. {int(dest[-1]) + self.size} "
                 f"outside the buffer of {buffer.shape[0]} bytes"
             )
-        if n > 1 and int(np.diff(dest).min()) < self.size:
-            raise ValueError(f"{self.type_name}: destinations closer than the size {self.size}")
-        for offset, piece in self._pieces(stamp_ns, values):
+        if n > 1 and int(np.diff(dest).min()) < self.size + h:
+            raise ValueError(
+                f"{self.type_name}: destinations closer than the size {self.size}"
+                + (f" + head {h}" if h else "")
+            )
+        pieces = self._pieces(stamp_ns, values)
+        if head is not None:
+            pieces.insert(0, (-h, head))
+        for offset, piece in _segments(pieces, n):
             width = piece.shape[-1]
             item = np.dtype((np.void, width))
             items: npt.NDArray[np.void] = np.ndarray(
@@ -191,6 +206,46 @@ class FixedLayout:
     def split(self, data: bytes) -> list[bytes]:
         size = self.size
         return [data[i : i + size] for i in range(0, len(data), size)]
+
+
+#: Template pieces longer than this are put into the messages on their own by
+#: :meth:`FixedLayout.scatter_into` (one broadcast item); shorter ones are joined with the
+#: rows next to them. Measured 2026-12-17 on replay's steps (2777 messages of a topic, CPU
+#: time, load average 2.5): WrenchStamped (84 bytes, pieces of 4, 8, 24, 48 bytes) with
+#: its record header 0.54-0.58 ms per step piece by piece, 0.41-0.46 ms as whole rows;
+#: the safety JointState (1236 bytes, names 800) 1.23-1.69 ms with the names broadcast,
+#: 1.87-2.09 ms as whole rows.
+BROADCAST_MIN_BYTES = 64
+
+
+def _segments(
+    pieces: list[tuple[int, npt.NDArray[np.uint8]]], n: int
+) -> list[tuple[int, npt.NDArray[np.uint8]]]:
+    """``pieces`` (offset, bytes; in order, adjacent) with the runs between long template
+    pieces joined into ``(n, width)`` rows: fewer, wider assignments, the same bytes."""
+    out: list[tuple[int, npt.NDArray[np.uint8]]] = []
+    run: list[tuple[int, npt.NDArray[np.uint8]]] = []
+
+    def close() -> None:
+        if len(run) == 1:
+            out.append(run[0])
+        elif run:
+            start = run[0][0]
+            last_at, last = run[-1]
+            rows = np.empty((n, last_at + last.shape[-1] - start), dtype=np.uint8)
+            for at, piece in run:
+                rows[:, at - start : at - start + piece.shape[-1]] = piece
+            out.append((start, rows))
+        run.clear()
+
+    for at, piece in pieces:
+        if piece.ndim == 1 and piece.shape[0] > BROADCAST_MIN_BYTES:
+            close()
+            out.append((at, piece))
+        else:
+            run.append((at, piece))
+    close()
+    return out
 
 
 def _header(body: Writer, frame_id: str) -> int:

@@ -84,9 +84,13 @@ def _fixed_block(
         layout.encode_into(out, stamps[start:stop], values[start:stop])
 
     def place(
-        buffer: npt.NDArray[np.uint8], dest: npt.NDArray[np.int64], start: int, stop: int
+        buffer: npt.NDArray[np.uint8],
+        dest: npt.NDArray[np.int64],
+        start: int,
+        stop: int,
+        head: npt.NDArray[np.uint8],
     ) -> None:
-        layout.scatter_into(buffer, dest, stamps[start:stop], values[start:stop])
+        layout.scatter_into(buffer, dest, stamps[start:stop], values[start:stop], head)
 
     return MessageBlock(topic, layout.type_name, stamps, stamps, layout.size, fill, place=place)
 

@@ -106,7 +106,7 @@ def _no_compression(data: bytes | memoryview) -> bytes | memoryview:
 #: level 1 for files 4.8 % larger; below -3 the ratio drops faster than the time.
 ZSTD_LEVEL: Final = -3
 #: zstd chunks carry zstd's own content checksum (xxh64 of the uncompressed records, computed
-#: inside the compression pass and verified by every zstd decoder when it decompresses) and
+#: inside the compression pass and verified by zstd's decoder whenever it decompresses) and
 #: 0 as the Chunk record's CRC32, which the MCAP spec defines as "no CRC validation". The
 #: CRC32 was a second pass over the 3.2 GB of records of an hour of replay output (zlib,
 #: about 3 GB/s here: 1.1 s per hour); the checksum costs no measurable time (zstd -3 on

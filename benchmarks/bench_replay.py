@@ -24,7 +24,6 @@ import argparse
 import os
 import statistics
 import struct
-import subprocess
 import sys
 import tempfile
 import time
@@ -37,6 +36,7 @@ os.environ.setdefault("AMENT_PREFIX_PATH", sys.prefix)
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.baseline import add_baseline_arguments, extract, run_child  # noqa: E402
 from test.live.synthetic import deflection, imu, speed  # noqa: E402
 from wr_force_monitor.bag.qos import SENSOR_DATA_QOS  # noqa: E402
 from wr_force_monitor.bag.writer import BagWriter  # noqa: E402
@@ -162,17 +162,8 @@ print(f"{t3 - t0:.3f} {t1 - t0:.3f} {t2 - t1:.3f} {t3 - t2:.3f}")
 
 
 def _timed(tree: Path, src: Path, out: Path, clock: str) -> list[float]:
-    env = dict(os.environ, PYTHONPATH=str(tree), AMENT_PREFIX_PATH=sys.prefix)
-    done = subprocess.run(
-        [sys.executable, "-c", CHILD, str(tree), str(src), str(out), clock],
-        capture_output=True,
-        text=True,
-        env=env,
-        cwd=tree,
-    )
-    if done.returncode:
-        raise SystemExit(f"replay in {tree} failed:\n{done.stderr}")
-    return [float(x) for x in done.stdout.split()[-4:]]
+    printed = run_child(CHILD, tree, str(src), str(out), clock)
+    return [float(x) for x in printed.split()[-4:]]
 
 
 def _messages(path: Path) -> list[tuple[str, int, bytes]]:
@@ -188,12 +179,7 @@ def compare(src: Path, folder: Path, baseline: str, rounds: int, clock: str) -> 
     ``clock`` "cpu": the child's CPU time (process_time), which a busy shared
     machine disturbs far less than the wall-clock time ("wall").
     """
-    old_tree = folder / "baseline"
-    old_tree.mkdir(exist_ok=True)
-    archive = subprocess.run(
-        ["git", "-C", str(ROOT), "archive", baseline], check=True, capture_output=True
-    ).stdout
-    subprocess.run(["tar", "-x", "-C", str(old_tree)], input=archive, check=True)
+    old_tree = extract(baseline, folder / "baseline")
     times: dict[str, list[list[float]]] = {"old": [], "new": []}
     for k in range(rounds):
         for label, tree in (("old", old_tree), ("new", ROOT)):
@@ -222,14 +208,7 @@ def main() -> int:
     ap.add_argument("--minutes", type=float, default=60.0)
     ap.add_argument("--keep", type=Path, default=None, help="folder to keep the files in")
     ap.add_argument("--input", type=Path, default=None, help="an existing recording to time")
-    ap.add_argument("--baseline", metavar="REV", help="also time this git revision, interleaved")
-    ap.add_argument("--rounds", type=int, default=3, help="old/new pairs with --baseline")
-    ap.add_argument(
-        "--clock",
-        choices=("cpu", "wall"),
-        default="cpu",
-        help="with --baseline: time the CPU used (default) or the wall clock",
-    )
+    add_baseline_arguments(ap)
     args = ap.parse_args()
     folder = args.keep or Path(tempfile.mkdtemp(prefix="bench_replay_"))
     folder.mkdir(parents=True, exist_ok=True)

@@ -75,6 +75,9 @@ MIN_REFERENCE_SPEED_M_S = 0.5
 #: Contact angle above which a touching patch counts as flange contact [rad].
 FLANGE_ANGLE_RAD = math.radians(45.0)
 
+#: Rows of the state array of ``WheelRailContact.evaluate_state`` (the ContactInput fields).
+N_STATE_ROWS = 15
+
 _SIDE = np.array([1.0, -1.0])  # +1 left, -1 right (mirror)
 _add_reduce = np.add.reduce
 
@@ -183,6 +186,10 @@ class ContactOutput:
     check_Q: FloatArray
     check_contact_angle: FloatArray
     check_in_contact: BoolArray
+    #: (n, 10) force_on_wheelset, moment_on_wheelset, Q_left, Q_right, Y_left, Y_right side
+    #: by side in one array (the compiled kernel's output, of which those fields are
+    #: views): the equations take the generalised and the wheel forces from it in one slice
+    packed_forces: FloatArray
 
 
 @dataclass(frozen=True)
@@ -375,18 +382,9 @@ class WheelRailContact:
 
     def evaluate_kernel(self, inp: ContactInput) -> ContactOutput:
         """evaluate() by the compiled loop over wheelsets, wheels and patches."""
-        n = inp.y.shape[0]
-        nz = self.n_zones
-        patch = np.empty((_N_PATCH_OUT, n, 2, nz))
-        wheel = np.empty((2, n, 2))
-        force = np.empty((n, 6))
-        touching = np.empty((n, 2, nz), dtype=np.bool_)
-        flange = np.empty((n, 2), dtype=np.bool_)
-        npatch = np.empty((n, 2), dtype=np.int_)
-        outside = np.empty(n, dtype=np.bool_)
         # one contiguous float64 block: a single compiled signature whatever the
         # caller passes (column views, scalars broadcast along the rows)
-        state = np.empty((15, n))
+        state = np.empty((N_STATE_ROWS, inp.y.shape[0]))
         state[0] = inp.y
         state[1] = inp.z
         state[2] = inp.roll
@@ -402,6 +400,21 @@ class WheelRailContact:
         state[12] = inp.rail_left_dz
         state[13] = inp.rail_right_dy
         state[14] = inp.rail_right_dz
+        return self.evaluate_state(state)
+
+    def evaluate_state(self, state: FloatArray) -> ContactOutput:
+        """evaluate_kernel() of a ContactInput already laid out as one (N_STATE_ROWS, n)
+        float64 array, rows in the order of the ContactInput fields (y, z, roll, yaw,
+        y_dot, z_dot, roll_dot, yaw_dot, speed, spin_omega, curvature, rail_left_dy,
+        rail_left_dz, rail_right_dy, rail_right_dz)."""
+        n = state.shape[1]
+        nz = self.n_zones
+        patch = np.empty((_N_PATCH_OUT, n, 2, nz))
+        force = np.empty((n, 10))
+        touching = np.empty((n, 2, nz), dtype=np.bool_)
+        flange = np.empty((n, 2), dtype=np.bool_)
+        npatch = np.empty((n, 2), dtype=np.int_)
+        outside = np.empty(n, dtype=np.bool_)
         _contact_kernel(
             self._flat,
             self.n_zones,
@@ -417,7 +430,6 @@ class WheelRailContact:
             FLANGE_ANGLE_RAD,
             state,
             force,
-            wheel,
             patch,
             touching,
             flange,
@@ -435,11 +447,11 @@ class WheelRailContact:
             check_t = np.zeros((n, 2), dtype=np.bool_)
         return ContactOutput(
             force_on_wheelset=force[:, :3],
-            moment_on_wheelset=force[:, 3:],
-            Q_left=wheel[0, :, LEFT],
-            Q_right=wheel[0, :, RIGHT],
-            Y_left=wheel[1, :, LEFT],
-            Y_right=wheel[1, :, RIGHT],
+            moment_on_wheelset=force[:, 3:6],
+            Q_left=force[:, 6 + LEFT],
+            Q_right=force[:, 6 + RIGHT],
+            Y_left=force[:, 8 + LEFT],
+            Y_right=force[:, 8 + RIGHT],
             check_normal_force=check_n,
             check_Y=check_y,
             check_Q=check_q,
@@ -469,6 +481,7 @@ class WheelRailContact:
             flange_in_contact_left=flange[:, LEFT],
             flange_in_contact_right=flange[:, RIGHT],
             outside_table=outside,
+            packed_forces=force,
         )
 
     def evaluate_numpy(self, inp: ContactInput) -> ContactOutput:
@@ -623,6 +636,7 @@ class WheelRailContact:
             check_Q=check_q,
             check_contact_angle=check_g,
             check_in_contact=check_t,
+            packed_forces=np.concatenate([force, moment, Fz_w, -Fy_w], axis=1),
         )
 
 
@@ -694,7 +708,6 @@ def _contact_kernel(
     flange_angle: float,
     state: FloatArray,
     force: FloatArray,
-    wheel: FloatArray,
     patch: FloatArray,
     touching: NDArray[np.bool_],
     flange: NDArray[np.bool_],
@@ -905,8 +918,8 @@ def _contact_kernel(
                     count += 1
                 if k == 1:
                     flange[i, j] = pen > 0.0 and gamma > flange_angle
-            wheel[0, i, j] = q_w
-            wheel[1, i, j] = y_w
+            force[i, 6 + j] = q_w
+            force[i, 8 + j] = y_w
             npatch[i, j] = count
         force[i, 0] = sfx
         force[i, 1] = sfy

@@ -146,8 +146,23 @@ class PathTable:
         self._body_block = slice(0, self._slices["chainage"].stop)
         self._E = E
         self._R = int(asm.rot_a.shape[0])
-        self._last_s = float("nan")
-        self._last_row: FloatArray = self.table[0]
+        # (name -> columns, shape of one row's view) for get()
+        self._views: dict[str, tuple[slice, tuple[int, ...] | None]] = {
+            k: (
+                self._slices[k],
+                (-1, 3, 3)
+                if k in ("R", "Rr")
+                else (-1, 3)
+                if k in ("G", "dG", "rot_angle", "rot_rate")
+                else None,
+            )
+            for k in self._names
+        }
+        # the rows of the last two chainages asked for: a step asks for its start and
+        # its end, the next step for its end and the one after (the same rows, the
+        # same bits, computed once)
+        self._cache_s = [float("nan"), float("nan")]
+        self._cache_row: list[FloatArray] = [self.table[0], self.table[0]]
 
     @staticmethod
     def _frames(
@@ -165,15 +180,20 @@ class PathTable:
         return R.reshape(n, E, 3, 3), o.reshape(n, E, 3)
 
     def row(self, s_ref: float) -> FloatArray:
-        if s_ref == self._last_s:
-            return self._last_row
+        """The table interpolated at the reference chainage ``s_ref`` [m] (read only)."""
+        cs = self._cache_s
+        if s_ref == cs[0]:
+            return self._cache_row[0]
+        if s_ref == cs[1]:
+            return self._cache_row[1]
         x = (s_ref - self.s0) / self.step
         i = min(max(int(x // 1), 0), self.n - 2)
         w = x - i
         t = self.table
         row: FloatArray = t[i] + w * (t[i + 1] - t[i])
-        self._last_row = row
-        self._last_s = s_ref
+        # the older of the two cached rows makes way
+        cs[1], self._cache_row[1] = cs[0], self._cache_row[0]
+        cs[0], self._cache_row[0] = s_ref, row
         return row
 
     def bodies(self, row: FloatArray) -> FloatArray:
@@ -182,12 +202,9 @@ class PathTable:
         return block
 
     def get(self, row: FloatArray, name: str) -> FloatArray:
-        v = row[self._slices[name]]
-        if name in ("R", "Rr"):
-            return v.reshape(-1, 3, 3)
-        if name in ("G", "dG", "rot_angle", "rot_rate"):
-            return v.reshape(-1, 3)
-        return v
+        cols, shape = self._views[name]
+        v = row[cols]
+        return v if shape is None else v.reshape(shape)
 
 
 #: The wheel forces of a contact output (``VehicleEquations.wheel_forces``), in order.
@@ -283,6 +300,19 @@ class VehicleEquations:
             tuple[FloatArray, FloatArray, tuple[Any, Any], tuple[Any, Any]] | None
         ) = None
         self._jac_sign: FloatArray = np.ones(0)
+        # the coordinates the contact takes (y, z, roll, yaw: the position ones, as in
+        # contact_input) and where they are among the implicit ones (WHEELSET_DOFS)
+        self._contact_cols = np.array(self.WHEELSET_POSITION_DOFS)
+        self._position_cols = np.array(
+            [self.WHEELSET_DOFS.index(d) for d in self.WHEELSET_POSITION_DOFS]
+        )
+        from wr_force_monitor.sim.contact import ContactInput
+
+        #: the contact takes its input as one state array (WheelRailContact.evaluate_state):
+        #: the same values as a ContactInput, without building one per call
+        self._direct = make_contact_input is ContactInput and callable(
+            getattr(contact, "evaluate_state", None)
+        )
         self.kin_mask = np.ones((nb, 6))
         self.kin_mask[: self.nw, 4] = 0.0
         # point kinematics as matrices on the flattened state: the displacement of the
@@ -388,17 +418,62 @@ class VehicleEquations:
             rail_right_dz=rep(offsets.right_dz, "rdz"),
         )
 
+    def rails(self, kappa: FloatArray, offsets: RailOffsets) -> FloatArray:
+        """(5, nw) the rails under each wheelset as the contact takes them: curvature
+        [1/m] and the offsets left dy, left dz, right dy, right dz [m]."""
+        out = np.empty((5, kappa.shape[0]))
+        out[0] = kappa
+        out[1] = offsets.left_dy
+        out[2] = offsets.left_dz
+        out[3] = offsets.right_dy
+        out[4] = offsets.right_dz
+        return out
+
+    def evaluate_contact(
+        self, qw: FloatArray, vw: FloatArray, speed: float, rails: FloatArray, reps: int
+    ) -> Any:
+        """``contact.evaluate(contact_input(qw, vw, speed, kappa, offsets, reps))`` with
+        the rails given as :meth:`rails` does (the same input values, laid out once)."""
+        if not self._direct:
+            offsets = RailOffsets(rails[1], rails[2], rails[3], rails[4])
+            return self.contact.evaluate(self.contact_input(qw, vw, speed, rails[0], offsets, reps))
+        state = np.empty((15, qw.shape[0]))
+        state[0:4] = qw[:, self._contact_cols].T  # y, z, roll, yaw
+        state[4:8] = vw[:, self._contact_cols].T  # their rates
+        state[8] = speed
+        np.add(speed / self.r0, vw[:, 4], out=state[9])  # spin_omega
+        state[10:15].reshape(5, reps, -1)[:] = rails[:, None, :]
+        return self.contact.evaluate_state(state)  # type: ignore[attr-defined]
+
     @staticmethod
     def contact_generalised(out: Any) -> FloatArray:
+        """(n, 5) F_y, F_z, M_x, M_y, M_z of the contact on each wheelset [N, N m] (read only)."""
+        view = _packed_columns(out, 1, 6)
+        if view is not None:
+            return view
         f = np.asarray(out.force_on_wheelset, dtype=float)
         m = np.asarray(out.moment_on_wheelset, dtype=float)
         return np.stack([f[:, 1], f[:, 2], m[:, 0], m[:, 1], m[:, 2]], -1)
 
     @staticmethod
     def wheel_forces(out: Any) -> FloatArray:
-        """(n, 4) Q_left, Q_right, Y_left, Y_right of each wheelset [N]."""
+        """(n, 4) Q_left, Q_right, Y_left, Y_right of each wheelset [N] (read only)."""
+        view = _packed_columns(out, 6, 10)
+        if view is not None:
+            return view
         return np.stack(
             [np.asarray(getattr(out, name), dtype=float) for name in WHEEL_FORCE_FIELDS], -1
+        )
+
+    @staticmethod
+    def _generalised_and_wheels(out: Any) -> FloatArray:
+        """(n, 9): contact_generalised and wheel_forces side by side."""
+        view = _packed_columns(out, 1, 10)
+        if view is not None:
+            return view
+        return np.concatenate(
+            [VehicleEquations.contact_generalised(out), VehicleEquations.wheel_forces(out)],
+            axis=1,
         )
 
     def contact_jacobian(
@@ -425,6 +500,22 @@ class VehicleEquations:
         """
         nw = self.nw
         qw, vw = self.relative_to_rails(q[:nw], v[:nw], track_q, track_v)
+        return self.contact_jacobian_relative(
+            qw, vw, speed, self.rails(kappa, offsets), eps_q, eps_v
+        )
+
+    def contact_jacobian_relative(
+        self,
+        qw: FloatArray,
+        vw: FloatArray,
+        speed: float,
+        rails: FloatArray,
+        eps_q: float = 1e-6,
+        eps_v: float = 1e-4,
+    ) -> ContactLinearisation:
+        """:meth:`contact_jacobian` of wheelsets (nw, 6) already relative to the rails,
+        on the rails of :meth:`rails`."""
+        nw = self.nw
         pos = self.WHEELSET_POSITION_DOFS
         vel = self.WHEELSET_DOFS
         # with a track model, positions are also perturbed backwards (see below)
@@ -453,28 +544,27 @@ class VehicleEquations:
         Vv.reshape(copies, nw, 6)[:] = vw
         Q[iq] += eps_q * self._jac_sign
         Vv[iv] += eps_v
-        out = self.contact.evaluate(self.contact_input(Q, Vv, speed, kappa, offsets, copies))
+        out = self.evaluate_contact(Q, Vv, speed, rails, copies)
         nd = len(vel)
         ng = nd + len(WHEEL_FORCE_FIELDS)
-        g = np.concatenate([self.contact_generalised(out), self.wheel_forces(out)], axis=1).reshape(
-            copies, nw, ng
-        )
+        g = self._generalised_and_wheels(out).reshape(copies, nw, ng)
         base = g[0]
         Jq = np.zeros((nw, ng, nd))
-        for k, d in enumerate(pos):
-            forward = (g[1 + k] - base) / eps_q
-            if sides == 2:
-                # minmod of the one-sided differences: across a jump of the contact (a patch
-                # closing, a contact-point jump) one side sees the jump and the other does
-                # not; the light rail bodies of the track model cannot take the spurious
-                # 1e10 N/m the jump's side gives (the step's matrix turns indefinite)
-                backward = (base - g[1 + len(pos) + k]) / eps_q
-                forward = np.where(
-                    forward * backward > 0.0,
-                    np.where(np.abs(forward) < np.abs(backward), forward, backward),
-                    0.0,
-                )
-            Jq[:, :, vel.index(d)] = forward
+        n_one = len(pos)
+        # (n_one, nw, ng): the forward difference of each position coordinate
+        forward = (g[1 : 1 + n_one] - base) / eps_q
+        if sides == 2:
+            # minmod of the one-sided differences: across a jump of the contact (a patch
+            # closing, a contact-point jump) one side sees the jump and the other does
+            # not; the light rail bodies of the track model cannot take the spurious
+            # 1e10 N/m the jump's side gives (the step's matrix turns indefinite)
+            backward = (base - g[1 + n_one : 1 + 2 * n_one]) / eps_q
+            forward = np.where(
+                forward * backward > 0.0,
+                np.where(np.abs(forward) < np.abs(backward), forward, backward),
+                0.0,
+            )
+        Jq[:, :, self._position_cols] = forward.transpose(1, 2, 0)
         Jv = np.transpose((g[1 + n_pos :] - base) / eps_v, (1, 2, 0))
         return ContactLinearisation(
             out=_first_copy(out, nw),
@@ -587,6 +677,15 @@ class VehicleEquations:
             contact_gen=contact_gen,
             track_gen=self.track_forces(contact_gen, track_q, track_v),
         )
+
+
+def _packed_columns(out: Any, start: int, stop: int) -> FloatArray | None:
+    """Columns start:stop of a contact output's ``packed_forces`` (None: it has none)."""
+    packed = getattr(out, "packed_forces", None)
+    if packed is None:
+        return None
+    view: FloatArray = packed[:, start:stop]
+    return view
 
 
 def _first_copy(out: Any, n: int) -> Any:

@@ -37,6 +37,7 @@ implicit too.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -171,25 +172,23 @@ class SemiImplicitEuler:
         # on the rails (curvature, irregularities, speed) of the end of the step
         s_end = st.s_ref + 0.5 * dt * (speed + speed_next)
         kappa_e, chain_e = self._wheelset_track(s_end)
-        offsets_e = eq.rail_offsets(chain_e)
+        rails_e = eq.rails(kappa_e, eq.rail_offsets(chain_e))
         tq = np.zeros((nw, nt)) if st.track_q is None else st.track_q
         tv = np.zeros((nw, nt)) if st.track_v is None else st.track_v
+        qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], tq, tv)
         lin = self._lin
         if lin is None or depth > 0 or self._count % self.jacobian_interval == 0:
-            lin = eq.contact_jacobian(
-                st.q, st.v, speed_next, kappa_e, offsets_e, track_q=tq, track_v=tv
-            )
+            lin = eq.contact_jacobian_relative(qr, vr, speed_next, rails_e)
             self._lin = lin
             out, base, wheels = lin.out, lin.base, lin.wheels
         else:
-            qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], tq, tv)
-            out = eq.contact.evaluate(eq.contact_input(qr, vr, speed_next, kappa_e, offsets_e, 1))
+            out = eq.evaluate_contact(qr, vr, speed_next, rails_e, 1)
             base, wheels = eq.contact_generalised(out), eq.wheel_forces(out)
         Jq, Jv = lin.Jq, lin.Jv
         if depth == 0:
             self._count += 1
         outside = getattr(out, "outside_table", None)
-        if outside is not None and np.any(outside):
+        if outside is not None and outside.any():
             i = int(np.argmax(outside))
             raise ContactTableExitError(
                 f"wheelset {eq.asm.names[i]} left the contact tables at t = {st.t:.3f} s "
@@ -230,8 +229,12 @@ class SemiImplicitEuler:
         # wheels, keeping H = -F_y and Q_left + Q_right = F_z of the update exact
         gap_y = -gen_applied[:, 0] - wheels_applied[:, 2] - wheels_applied[:, 3]
         gap_z = gen_applied[:, 1] - wheels_applied[:, 0] - wheels_applied[:, 1]
-        wheels_applied += 0.5 * np.stack([gap_z, gap_z, gap_y, gap_y], -1)
-        if not np.isfinite(q_new.sum() + v_new.sum() + tq_new.sum()):
+        half_z, half_y = 0.5 * gap_z, 0.5 * gap_y
+        wheels_applied[:, 0] += half_z
+        wheels_applied[:, 1] += half_z
+        wheels_applied[:, 2] += half_y
+        wheels_applied[:, 3] += half_y
+        if not math.isfinite(q_new.sum() + v_new.sum() + tq_new.sum()):
             raise SimulationDivergedError(
                 f"the simulation diverged at t = {st.t:.4f} s (chainage {st.s_ref:.2f} m); "
                 "reduce integrator.step_s"
@@ -244,10 +247,17 @@ class SemiImplicitEuler:
             track_q=tq_new if nt else None,
             track_v=tv_new if nt else None,
         )
+        # the start state as the end-of-step check takes it (the same as qr, vr unless
+        # a state without track coordinates runs on a track model)
+        if st.track_q is None and eq.track_dynamics is not None:
+            q0, v0 = st.q[:nw], st.v[:nw]
+        else:
+            q0, v0 = qr, vr
+        q1, v1 = eq.relative_to_rails(new.q[:nw], new.v[:nw], new.track_q, new.track_v)
         if depth >= MAX_SUBSTEP_DEPTH:
-            end = self._contact_at(new, speed_next)
+            end = eq.evaluate_contact(q1, v1, speed_next, rails_e, 1)
             return new, ev, [_Piece(1.0, end, wheels_applied, gen_applied)]
-        held, end = self._linearisation_held(st, new, speed_next, Jq, Jv)
+        held, end = self._linearisation_held(q0, v0, q1, v1, speed_next, rails_e, Jq, Jv)
         if held:
             return new, ev, [_Piece(1.0, end, wheels_applied, gen_applied)]
         self.substepped += 1
@@ -263,20 +273,14 @@ class SemiImplicitEuler:
         new = State(new.t, new.s_ref, sub.q, sub.v, sub.track_q, sub.track_v)
         return new, ev, pieces
 
-    def _contact_at(self, st: State, speed: float) -> Any:
-        """The contact output of the wheelsets in state ``st`` at ``speed``."""
-        eq, nw = self.eq, self.eq.nw
-        kappa, chain = self._wheelset_track(st.s_ref)
-        qr, vr = eq.relative_to_rails(st.q[:nw], st.v[:nw], st.track_q, st.track_v)
-        return eq.contact.evaluate(
-            eq.contact_input(qr, vr, speed, kappa, eq.rail_offsets(chain), 1)
-        )
-
     def _linearisation_held(
         self,
-        st: State,
-        new: State,
+        q0: FloatArray,
+        v0: FloatArray,
+        q1: FloatArray,
+        v1: FloatArray,
         speed_next: float,
+        rails: FloatArray,
         Jq: FloatArray,
         Jv: FloatArray,
     ) -> tuple[bool, Any]:
@@ -289,18 +293,13 @@ class SemiImplicitEuler:
         contact with 1.25 ms); the step is then redone in SUBSTEPS parts. The rails under the wheelset
         (curvature, irregularities) at the end of the step are the same for the
         prediction and the actual force: one batched contact call evaluates the
-        start state and the end state on them. Compared: F_y, F_z per wheelset,
-        within SUBSTEP_FORCE_TOLERANCE_N.
+        start state (q0, v0) and the end state (q1, v1), relative to the rail bodies,
+        on them (``rails``: VehicleEquations.rails at the end of the step). Compared:
+        F_y, F_z per wheelset, within SUBSTEP_FORCE_TOLERANCE_N.
         """
         eq, nw = self.eq, self.eq.nw
-        kappa_n, chain_n = self._wheelset_track(new.s_ref)
-        off_n = eq.rail_offsets(chain_n)
-        q0, v0 = eq.relative_to_rails(st.q[:nw], st.v[:nw], st.track_q, st.track_v)
-        q1, v1 = eq.relative_to_rails(new.q[:nw], new.v[:nw], new.track_q, new.track_v)
-        out = eq.contact.evaluate(
-            eq.contact_input(
-                np.concatenate([q0, q1]), np.concatenate([v0, v1]), speed_next, kappa_n, off_n, 2
-            )
+        out = eq.evaluate_contact(
+            np.concatenate([q0, q1]), np.concatenate([v0, v1]), speed_next, rails, 2
         )
         g = eq.contact_generalised(out)
         dq = (q1 - q0)[:, 1:6, None]
@@ -309,7 +308,7 @@ class SemiImplicitEuler:
         miss = np.abs(g[nw:, :2] - predicted[:, :2])
         patches = np.asarray(out.in_contact).reshape(2, nw, -1)
         closed = patches[1] & ~patches[0]  # a patch that was open at the start of the step
-        held = not (np.any(closed) or np.max(miss) > SUBSTEP_FORCE_TOLERANCE_N)
+        held = not (closed.any() or miss.max() > SUBSTEP_FORCE_TOLERANCE_N)
         return held, contact_rows(out, nw, 2 * nw)
 
     def _block_jacobians(self, Jq: FloatArray, Jv: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -320,12 +319,16 @@ class SemiImplicitEuler:
         if self.eq.nt == 0:
             return Jq, Jv
         S, St = self._S, self._S.T
+        nw, n = Jq.shape[0], 5 + self.eq.nt
         out = []
         for J, lin in ((Jq, self._K), (Jv, self._C)):
             JS = J @ S
-            top = np.concatenate([J, JS], axis=2)
-            bottom = np.concatenate([St @ J, St @ JS - lin], axis=2)
-            out.append(np.concatenate([top, bottom], axis=1))
+            block = np.empty((nw, n, n))
+            block[:, :5, :5] = J
+            block[:, :5, 5:] = JS
+            block[:, 5:, :5] = St @ J
+            block[:, 5:, 5:] = St @ JS - lin
+            out.append(block)
         return out[0], out[1]
 
     def _wheelset_track(self, s_ref: float) -> tuple[FloatArray, FloatArray]:

@@ -304,6 +304,11 @@ def run_blocks(
     st = sim.state
     pos_w = asm.position_m[:nw]
     contact_names = [name for name, _ in CONTACT_FIELDS]
+    # each recorded contact field: its column of the applied wheel forces, or None (the
+    # contact output at the end of the step)
+    contact_columns = [
+        (WHEEL_FORCE_FIELDS.index(n) if n in WHEEL_FORCE_FIELDS else None, n) for n in contact_names
+    ]
     climbed = getattr(sim.contact, "climbed", None)
     step = 0
     while step < n_steps and sim.stop is None:
@@ -351,10 +356,8 @@ def run_blocks(
                     ev.deflection_rate[prim].ravel(),
                     (v_now, (v_next - v_now) / dt),
                     *[
-                        wheels[:, WHEEL_FORCE_FIELDS.index(n)]
-                        if n in WHEEL_FORCE_FIELDS
-                        else np.ravel(getattr(applied, n))
-                        for n in contact_names
+                        wheels[:, i] if i is not None else getattr(applied, n).ravel()
+                        for i, n in contact_columns
                     ],
                 ]
             )

@@ -80,6 +80,7 @@ from wr_force_monitor.core.uncertainty import (
 )
 from wr_force_monitor.errors import InputDataError
 from wr_force_monitor.evaluation.compare import DEFAULT_SKIP_START_S
+from wr_force_monitor.evaluation.quantities import outward_quantities
 from wr_force_monitor.evaluation.run_conditions import run_conditions
 from wr_force_monitor.evaluation.runs import RunData
 
@@ -197,6 +198,7 @@ def run_samples(run: RunData, params: MonitorParams) -> dict[str, Samples]:
         truth = run.truth[wid]
         right = np.asarray(est.outer_is_right, dtype=bool)
         sgn = np.where(right, -1.0, 1.0)
+        ref = outward_quantities(truth.Q_L, truth.Q_R, truth.Y_L, truth.Y_R, right)
         phi = np.asarray(run.recording.signals[wid].cant_angle, dtype=np.float64)
         canted = is_canted(np.where(np.isfinite(phi), phi, 0.0), s0, threshold)
         out[wid] = Samples(
@@ -208,11 +210,11 @@ def run_samples(run: RunData, params: MonitorParams) -> dict[str, Samples]:
             H_out=sgn * est.H_unc,
             Q_out=np.where(right, est.Q_R_unc, est.Q_L_unc),
             Q_in=np.where(right, est.Q_L_unc, est.Q_R_unc),
-            H_out_ref=sgn * truth.H,
-            Q_out_ref=np.where(right, truth.Q_R, truth.Q_L),
-            Q_in_ref=np.where(right, truth.Q_L, truth.Q_R),
-            Y_out_ref=np.where(right, -truth.Y_R, truth.Y_L),
-            Y_in_ref=np.where(right, -truth.Y_L, truth.Y_R),
+            H_out_ref=ref["H"],
+            Q_out_ref=ref["Q_outer"],
+            Q_in_ref=ref["Q_inner"],
+            Y_out_ref=ref["Y_outer"],
+            Y_in_ref=ref["Y_inner"],
         )
     return out
 
@@ -500,6 +502,17 @@ UNCERTAINTY_FOLDS = 10
 PerClass = dict[str, dict[str, dict[str, FloatArray]]]
 
 
+#: The name of each uncertainty quantity (core.uncertainty.QUANTITIES) among
+#: evaluation.quantities.outward_quantities' keys.
+_OUTWARD_NAME = {
+    "H": "H",
+    "Q_out": "Q_outer",
+    "Q_in": "Q_inner",
+    "Y_out": "Y_outer",
+    "Y_in": "Y_inner",
+}
+
+
 def _run_residuals(
     run: RunData, params: MonitorParams, skip_start_s: float
 ) -> dict[str, dict[str, dict[str, tuple[FloatArray, FloatArray]]]]:
@@ -509,14 +522,8 @@ def _run_residuals(
     for wid, est in run.estimate(params).items():
         truth = run.truth[wid]
         right = np.asarray(est.outer_is_right, dtype=bool)
-        sgn = np.where(right, -1.0, 1.0)
-        ref = {
-            "H": sgn * truth.H,
-            "Q_out": np.where(right, truth.Q_R, truth.Q_L),
-            "Q_in": np.where(right, truth.Q_L, truth.Q_R),
-            "Y_out": np.where(right, -truth.Y_R, truth.Y_L),
-            "Y_in": np.where(right, -truth.Y_L, truth.Y_R),
-        }
+        outward = outward_quantities(truth.Q_L, truth.Q_R, truth.Y_L, truth.Y_R, right)
+        ref = {q: outward[_OUTWARD_NAME[q]] for q in QUANTITIES}
         value = {
             "H": est.H_out,
             "Q_out": est.Q_out,

@@ -448,33 +448,12 @@ class VehicleEquations:
     @staticmethod
     def contact_generalised(out: Any) -> FloatArray:
         """(n, 5) F_y, F_z, M_x, M_y, M_z of the contact on each wheelset [N, N m] (read only)."""
-        view = _packed_columns(out, 1, 6)
-        if view is not None:
-            return view
-        f = np.asarray(out.force_on_wheelset, dtype=float)
-        m = np.asarray(out.moment_on_wheelset, dtype=float)
-        return np.stack([f[:, 1], f[:, 2], m[:, 0], m[:, 1], m[:, 2]], -1)
+        return _packed_forces(out)[:, 1:6]
 
     @staticmethod
     def wheel_forces(out: Any) -> FloatArray:
         """(n, 4) Q_left, Q_right, Y_left, Y_right of each wheelset [N] (read only)."""
-        view = _packed_columns(out, 6, 10)
-        if view is not None:
-            return view
-        return np.stack(
-            [np.asarray(getattr(out, name), dtype=float) for name in WHEEL_FORCE_FIELDS], -1
-        )
-
-    @staticmethod
-    def _generalised_and_wheels(out: Any) -> FloatArray:
-        """(n, 9): contact_generalised and wheel_forces side by side."""
-        view = _packed_columns(out, 1, 10)
-        if view is not None:
-            return view
-        return np.concatenate(
-            [VehicleEquations.contact_generalised(out), VehicleEquations.wheel_forces(out)],
-            axis=1,
-        )
+        return _packed_forces(out)[:, 6:10]
 
     def contact_jacobian(
         self,
@@ -547,7 +526,7 @@ class VehicleEquations:
         out = self.evaluate_contact(Q, Vv, speed, rails, copies)
         nd = len(vel)
         ng = nd + len(WHEEL_FORCE_FIELDS)
-        g = self._generalised_and_wheels(out).reshape(copies, nw, ng)
+        g = _packed_forces(out)[:, 1:10].reshape(copies, nw, ng)
         base = g[0]
         Jq = np.zeros((nw, ng, nd))
         n_one = len(pos)
@@ -567,7 +546,7 @@ class VehicleEquations:
         Jq[:, :, self._position_cols] = forward.transpose(1, 2, 0)
         Jv = np.transpose((g[1 + n_pos :] - base) / eps_v, (1, 2, 0))
         return ContactLinearisation(
-            out=_first_copy(out, nw),
+            out=contact_rows(out, 0, nw),
             base=base[:, :nd],
             Jq=Jq[:, :nd],
             Jv=Jv[:, :nd],
@@ -679,18 +658,22 @@ class VehicleEquations:
         )
 
 
-def _packed_columns(out: Any, start: int, stop: int) -> FloatArray | None:
-    """Columns start:stop of a contact output's ``packed_forces`` (None: it has none)."""
-    packed = getattr(out, "packed_forces", None)
-    if packed is None:
-        return None
-    view: FloatArray = packed[:, start:stop]
-    return view
-
-
-def _first_copy(out: Any, n: int) -> Any:
-    """A view of a batched contact output restricted to its first ``n`` rows."""
-    return contact_rows(out, 0, n)
+def _packed_forces(out: Any) -> FloatArray:
+    """(n, 10) force_on_wheelset, moment_on_wheelset, then the wheel forces
+    (WHEEL_FORCE_FIELDS) of a contact output: its ``packed_forces``
+    (sim.contact.ContactOutput), or the same columns gathered from its fields
+    for a contact that has none."""
+    packed: FloatArray | None = getattr(out, "packed_forces", None)
+    if packed is not None:
+        return packed
+    return np.concatenate(
+        [
+            np.asarray(out.force_on_wheelset, dtype=float),
+            np.asarray(out.moment_on_wheelset, dtype=float),
+            np.stack([np.asarray(getattr(out, n), dtype=float) for n in WHEEL_FORCE_FIELDS], -1),
+        ],
+        axis=1,
+    )
 
 
 def contact_rows(out: Any, start: int, stop: int) -> Any:

@@ -21,9 +21,9 @@ recorded as the truth on irregular track: docs/reference-model.md, 'Force
 budget'.) Steady states are exact regardless of the Jacobian; the step is
 limited by the suspension, not by the contact.
 
-The truth of a step is the contact output at its end state (``last_applied``):
-what the update applied, up to the linearisation's miss (at most
-``SUBSTEP_FORCE_TOLERANCE_N``, else the step is sub-stepped).
+The truth of a step is the contact force the update applied (``step``):
+each wheel's Q and Y as the update's linear prediction, the contact's
+details from the output at the end of the step.
 
 With a track model (``sim.track_structure``) the rail and sleeper bodies
 under each wheelset join that wheelset's implicit block: the contact sees
@@ -149,7 +149,8 @@ class SemiImplicitEuler:
         sub-steps the mean over them weighted by their share of the step; the
         truth of the step. ``last_applied`` is the contact output at the end of
         the step (sub-steps: their mean), for the contact's details (patches,
-        angles, contact points), within ``SUBSTEP_FORCE_TOLERANCE_N`` of it.
+        angles, contact points); its F_y, F_z are within ``SUBSTEP_FORCE_TOLERANCE_N``
+        of the applied ones (else the step is sub-stepped).
         """
         new, ev, pieces = self._advance(st, speed, speed_next, self.dt, 0)
         self.last = ev
